@@ -29,6 +29,7 @@ pub mod dynamics;
 pub mod gait;
 pub mod kinematics;
 pub mod model;
+pub mod parallelogram;
 pub mod stability;
 
 /// Standard gravity [m/s²], positive; gravity acts along world −z.

@@ -1,0 +1,1 @@
+//! The static gait of Fig. 10. (in progress)

@@ -1,0 +1,1 @@
+//! Actuator loads from static and quasi-static equilibrium. (in progress)

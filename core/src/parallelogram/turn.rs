@@ -1,0 +1,1 @@
+//! Turning on the rotating foot pads (seed 000 §7.1). (in progress)
