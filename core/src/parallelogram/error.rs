@@ -1,10 +1,12 @@
 //! The parallelogram biped's errors: every one names the quantity at fault,
 //! its value and what is allowed.
 //!
-//! Only [`ParallelogramError::InvalidModel`] owns heap memory (the list of
-//! parameter problems, made once when a model is built); every error a
-//! per-sample call ([`super::forward`], [`super::inverse`],
-//! [`super::configuration`]) can return is plain data.
+//! Only [`ParallelogramError::InvalidModel`] (the list of parameter
+//! problems, made once when a model is built) and
+//! [`ParallelogramError::AtSample`] (a gait's or a turn's failing sample,
+//! boxed once when it stops) own heap memory; every error a per-sample
+//! call ([`super::forward`], [`super::inverse`], [`super::configuration`])
+//! can return is plain data.
 
 use std::fmt;
 
