@@ -28,6 +28,11 @@ pub fn router(config: &Config) -> OpenApiRouter {
         .routes(routes!(list_actuators))
         .routes(routes!(size_actuators))
         .routes(routes!(evaluate_drive))
+        .routes(routes!(parallelogram_preset))
+        .routes(routes!(parallelogram_configuration))
+        .routes(routes!(parallelogram_forward))
+        .routes(routes!(parallelogram_gait))
+        .routes(routes!(parallelogram_turn))
         .with_state(Solver::new(config.max_concurrent_solves, config.solve_timeout))
 }
 
@@ -245,6 +250,75 @@ async fn size_actuators(State(solver): State<Solver>, JsonBody(body): JsonBody) 
 )]
 async fn evaluate_drive(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
     solver.run(move || api::call(&body, api::evaluate_drive)).await
+}
+
+/// Seed 000's parallelogram biped as the preset: the paper's bought parts
+/// in a robot of our dimensions, every number explained in the docs.
+#[utoipa::path(
+    get,
+    path = "/v1/parallelogram/preset",
+    tag = "parallelogram",
+    responses((status = 200, description = "The preset model, its standing base height and the point names", body = api::parallelogram::ParallelogramPreset))
+)]
+async fn parallelogram_preset() -> Response {
+    reply_response(api::reply(Ok(api::parallelogram::parallelogram_preset())))
+}
+
+/// α, β, v_L, v_P that put the CoG's vertical projection on x_T with the
+/// right sole at (x_P, y_P) and the base at v_Z, on a slope: seed 000's
+/// two-pass method (eqs 55–78) or an exact solve, with the CoG's miss.
+#[utoipa::path(
+    post,
+    path = "/v1/parallelogram/configuration",
+    tag = "parallelogram",
+    request_body(content = api::parallelogram::ConfigurationRequest, content_type = "application/json"),
+    responses((status = 200, description = "The configuration, its points, the CoG deviation per pass and the static loads", body = api::parallelogram::ConfigurationResponse))
+)]
+async fn parallelogram_configuration(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solver.run(move || api::call(&body, api::parallelogram::parallelogram_configuration)).await
+}
+
+/// Every joint point and part CoG of given α, β, v_L, v_P, in the ground
+/// and the gravity frame (seed 000 eqs 1–38).
+#[utoipa::path(
+    post,
+    path = "/v1/parallelogram/forward",
+    tag = "parallelogram",
+    request_body(content = api::parallelogram::ParallelogramForwardRequest, content_type = "application/json"),
+    responses((status = 200, description = "The points, the right sole, the base height and the CoG", body = api::parallelogram::ParallelogramForwardResponse))
+)]
+async fn parallelogram_forward(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solver.run(move || api::call(&body, api::parallelogram::parallelogram_forward)).await
+}
+
+/// The static gait of seed 000's Fig. 10 (six phases a step, flat or on a
+/// slope): α, β, v_L, v_P over time, the points, the CoG and its
+/// static-stability margin, the base height, the actuator loads, and the
+/// ankle servos and linear actuators sized against their ratings. At most
+/// 100 steps and 100,000 samples.
+#[utoipa::path(
+    post,
+    path = "/v1/parallelogram/gait",
+    tag = "parallelogram",
+    request_body(content = api::parallelogram::ParallelogramGaitRequest, content_type = "application/json"),
+    responses((status = 200, description = "The gait, its loads and the sizing", body = api::parallelogram::ParallelogramGaitResponse))
+)]
+async fn parallelogram_gait(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solver.run(move || api::call(&body, api::parallelogram::parallelogram_gait)).await
+}
+
+/// A turn on the rotating foot pad (seed 000 §7.1: 30° in 2 s): the pad
+/// servo's angle, rate and torque over time, the yaw inertia, the pad's
+/// grip, and the pad servo sized against its ratings.
+#[utoipa::path(
+    post,
+    path = "/v1/parallelogram/turn",
+    tag = "parallelogram",
+    request_body(content = api::parallelogram::ParallelogramTurnRequest, content_type = "application/json"),
+    responses((status = 200, description = "The turn, its torque and the sizing", body = api::parallelogram::ParallelogramTurnResponse))
+)]
+async fn parallelogram_turn(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solver.run(move || api::call(&body, api::parallelogram::parallelogram_turn)).await
 }
 
 /// Wall-clock time for the solve-time diagnostics.

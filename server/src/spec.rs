@@ -7,6 +7,7 @@ use gaitlab_core::api::Problem;
 use gaitlab_core::api::drives::{MAX_CURVE_SAMPLES, MAX_GRID_SAMPLES};
 use gaitlab_core::api::limits::{MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES, MAX_URDF_BYTES};
 use gaitlab_core::api::motion::MAX_TRAJECTORY_SAMPLES;
+use gaitlab_core::parallelogram::gait::{MAX_GAIT_SAMPLES, MAX_GAIT_STEPS};
 use utoipa::OpenApi as _;
 use utoipa::openapi::{HttpMethod, OpenApi, Ref, RefOr, ResponseBuilder, content::ContentBuilder};
 
@@ -21,6 +22,7 @@ use utoipa::openapi::{HttpMethod, OpenApi, Ref, RefOr, ResponseBuilder, content:
         (name = "stability", description = "ZMP, CoP and capture-point checks against support polygons"),
         (name = "dynamics", description = "Inverse dynamics: joint torques and contact wrenches"),
         (name = "actuators", description = "Actuator catalogue, drive models and sizing"),
+        (name = "parallelogram", description = "Seed 000's parallelogram biped: configuration, slopes, static gait, turning, actuator checks"),
         (name = "service", description = "Health")
     )
 )]
@@ -53,7 +55,8 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          bounded (`--max-concurrent-solves`; 503 `overloaded` when none frees up in time). Models: ≤ \
          {MAX_LINKS} links, ≤ {MAX_JOINTS} joints, ≤ {MAX_FRAMES} frames, ≤ {MAX_POLYGON_VERTICES} sole \
          vertices; URDF text ≤ {MAX_URDF_BYTES} bytes. Explicit joint trajectories ≤ {MAX_TRAJECTORY_SAMPLES} \
-         samples; drive curves ≤ {MAX_CURVE_SAMPLES} samples, ankle grids ≤ {MAX_GRID_SAMPLES}² poses.",
+         samples; drive curves ≤ {MAX_CURVE_SAMPLES} samples, ankle grids ≤ {MAX_GRID_SAMPLES}² poses; \
+         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples.",
         body = config.max_body_bytes,
         timeout = config.solve_timeout.as_secs_f64(),
     ));

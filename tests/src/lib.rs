@@ -54,6 +54,11 @@ pub fn route(call: &Call) -> (&'static str, String) {
         "list_actuators" => ("GET", "/v1/actuators".into()),
         "size_actuators" => ("POST", "/v1/actuators/size".into()),
         "evaluate_drive" => ("POST", "/v1/drives/evaluate".into()),
+        "parallelogram_preset" => ("GET", "/v1/parallelogram/preset".into()),
+        "parallelogram_configuration" => ("POST", "/v1/parallelogram/configuration".into()),
+        "parallelogram_forward" => ("POST", "/v1/parallelogram/forward".into()),
+        "parallelogram_gait" => ("POST", "/v1/parallelogram/gait".into()),
+        "parallelogram_turn" => ("POST", "/v1/parallelogram/turn".into()),
         other => panic!("no route for operation {other}; add it to gaitlab_tests::route"),
     }
 }
@@ -92,6 +97,11 @@ pub fn call_core(call: &Call) -> Answer {
         "list_actuators" => api::reply(Ok(api::list_actuators())),
         "size_actuators" => api::call(&body, api::size_actuators),
         "evaluate_drive" => api::call(&body, api::evaluate_drive),
+        "parallelogram_preset" => api::reply(Ok(api::parallelogram::parallelogram_preset())),
+        "parallelogram_configuration" => api::call(&body, api::parallelogram::parallelogram_configuration),
+        "parallelogram_forward" => api::call(&body, api::parallelogram::parallelogram_forward),
+        "parallelogram_gait" => api::call(&body, api::parallelogram::parallelogram_gait),
+        "parallelogram_turn" => api::call(&body, api::parallelogram::parallelogram_turn),
         other => panic!("no core operation {other}; add it to gaitlab_tests::call_core"),
     };
     Answer { status: reply.status, body: serde_json::from_str(&reply.body).expect("core replies are JSON") }

@@ -140,3 +140,33 @@ pub fn size_actuators(request: &str) -> Result<String, String> {
 pub fn evaluate_drive(request: &str) -> Result<String, String> {
     into_result(api::call(request.as_bytes(), api::evaluate_drive))
 }
+
+/// `GET /v1/parallelogram/preset`.
+#[wasm_bindgen]
+pub fn parallelogram_preset() -> Result<String, String> {
+    into_result(api::reply(Ok(api::parallelogram::parallelogram_preset())))
+}
+
+/// `POST /v1/parallelogram/configuration`.
+#[wasm_bindgen]
+pub fn parallelogram_configuration(request: &str) -> Result<String, String> {
+    into_result(api::call(request.as_bytes(), api::parallelogram::parallelogram_configuration))
+}
+
+/// `POST /v1/parallelogram/forward`.
+#[wasm_bindgen]
+pub fn parallelogram_forward(request: &str) -> Result<String, String> {
+    into_result(api::call(request.as_bytes(), api::parallelogram::parallelogram_forward))
+}
+
+/// `POST /v1/parallelogram/gait`.
+#[wasm_bindgen]
+pub fn parallelogram_gait(request: &str) -> Result<String, String> {
+    into_result(api::call(request.as_bytes(), api::parallelogram::parallelogram_gait))
+}
+
+/// `POST /v1/parallelogram/turn`.
+#[wasm_bindgen]
+pub fn parallelogram_turn(request: &str) -> Result<String, String> {
+    into_result(api::call(request.as_bytes(), api::parallelogram::parallelogram_turn))
+}

@@ -19,6 +19,11 @@
 //! - [`actuators::list_actuators`] — `GET /v1/actuators`
 //! - [`sizing::size_actuators`] — `POST /v1/actuators/size`
 //! - [`drives::evaluate_drive`] — `POST /v1/drives/evaluate`
+//! - [`parallelogram::parallelogram_preset`] — `GET /v1/parallelogram/preset`
+//! - [`parallelogram::parallelogram_configuration`] — `POST /v1/parallelogram/configuration`
+//! - [`parallelogram::parallelogram_forward`] — `POST /v1/parallelogram/forward`
+//! - [`parallelogram::parallelogram_gait`] — `POST /v1/parallelogram/gait`
+//! - [`parallelogram::parallelogram_turn`] — `POST /v1/parallelogram/turn`
 
 pub mod actuators;
 pub mod balance;
@@ -32,6 +37,7 @@ pub mod kinematics;
 pub mod limits;
 pub mod model;
 pub mod motion;
+pub mod parallelogram;
 pub mod problem;
 pub mod robots;
 pub mod sizing;

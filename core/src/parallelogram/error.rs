@@ -59,6 +59,8 @@ pub enum Quantity {
     Friction,
     /// A yaw moment of inertia \[kg·m²\].
     YawInertia,
+    /// A sole's width across the walking direction \[m\].
+    SoleWidth,
 }
 
 impl Quantity {
@@ -88,6 +90,7 @@ impl Quantity {
             Quantity::PadRadius => "pad radius",
             Quantity::Friction => "μ",
             Quantity::YawInertia => "yaw inertia",
+            Quantity::SoleWidth => "sole width",
         }
     }
 
@@ -117,6 +120,7 @@ impl Quantity {
             Quantity::PadRadius => "pad_radius",
             Quantity::Friction => "friction_coefficient",
             Quantity::YawInertia => "yaw_inertia",
+            Quantity::SoleWidth => "sole_width",
         }
     }
 

@@ -100,8 +100,9 @@ pub struct GaitParams {
 
 impl GaitParams {
     /// A gait for the preset: 40 mm steps 20 mm high at its standing base
-    /// height, 9 s a step (1, 1, 2, 2, 1, 2 s: the paper's step takes about
-    /// ten seconds, its peak ankle torque comes "within 9.95 s"), two steps
+    /// height, 11 s a step (1, 2, 2, 2, 2, 2 s: the paper's step takes about
+    /// ten seconds, its peak ankle torque comes "within 9.95 s"; 2 s for
+    /// the lift keeps the L12 below its 25 mm/s no-load speed), two steps
     /// swinging the left foot first, on flat ground, 50 samples a second,
     /// the two-pass method.
     pub fn preset() -> GaitParams {
@@ -112,7 +113,7 @@ impl GaitParams {
             slope: 0.0,
             steps: 2,
             first_swing: Side::Left,
-            phase_durations: [1.0, 1.0, 2.0, 2.0, 1.0, 2.0],
+            phase_durations: [1.0, 2.0, 2.0, 2.0, 2.0, 2.0],
             dt: 0.02,
             method: Method::TwoPass,
         }
@@ -133,7 +134,11 @@ impl GaitParams {
     fn check(&self) -> Result<(), ParallelogramError> {
         let positive = |x: f64, quantity: Quantity| {
             finite(x, quantity)?;
-            if x > 0.0 { Ok(()) } else { Err(ParallelogramError::OutOfRange { quantity, value: x, range: [0.0, f64::MAX] }) }
+            if x > 0.0 {
+                Ok(())
+            } else {
+                Err(ParallelogramError::OutOfRange { quantity, value: x, range: [0.0, f64::MAX] })
+            }
         };
         positive(self.step_length, Quantity::StepLength)?;
         positive(self.step_height, Quantity::StepHeight)?;
@@ -159,7 +164,7 @@ impl GaitParams {
         }
         positive(self.dt, Quantity::Dt)?;
         let samples = self.step_duration() * self.steps as f64 / self.dt;
-        if !(samples < MAX_GAIT_SAMPLES as f64) {
+        if samples.is_nan() || samples >= MAX_GAIT_SAMPLES as f64 {
             return Err(ParallelogramError::OutOfRange {
                 quantity: Quantity::Dt,
                 value: self.dt,
@@ -407,11 +412,11 @@ mod tests {
     #[test]
     fn phases_follow_fig_10() {
         let p = GaitParams::preset();
-        // 0.5 s is in phase 1 of step 1; 1.5 s in phase 2; 9.0 s starts step 2.
+        // 0.5 s is in phase 1 of step 1; 2 s in phase 2; 11 s starts step 2.
         assert_eq!(locate(&p, 0.5), (1, 1, 0.5));
-        assert_eq!(locate(&p, 1.5).1, 2);
-        assert_eq!(locate(&p, 9.0), (2, 1, 0.0));
-        assert_eq!(locate(&p, 18.0).1, 6);
+        assert_eq!(locate(&p, 2.0), (1, 2, 0.5));
+        assert_eq!(locate(&p, 11.0), (2, 1, 0.0));
+        assert_eq!(locate(&p, 22.0).1, 6);
         // Step 1 swings the left foot: the right one stands.
         let (feet, target, contact, stance) = plan(&p, 1, 3, 0.5);
         assert_eq!((stance, contact), (Side::Right, Contact::Right));
@@ -434,7 +439,11 @@ mod tests {
         for slope in [0.0, 8.0, -8.0] {
             let g = preset_on(slope);
             let h = GaitParams::preset().base_height;
-            assert!((g.base_height_range[0] - h).abs() < 1e-15 && (g.base_height_range[1] - h).abs() < 1e-15, "{slope}°: {:?}", g.base_height_range);
+            assert!(
+                (g.base_height_range[0] - h).abs() < 1e-15 && (g.base_height_range[1] - h).abs() < 1e-15,
+                "{slope}°: {:?}",
+                g.base_height_range
+            );
             assert!(g.max_cog_deviation.0 < 2e-5, "{slope}°: {:?}", g.max_cog_deviation);
             assert!(g.min_margin.0 > 0.0, "{slope}°: {:?}", g.min_margin);
             for s in g.samples.iter().filter(|s| s.contact != Contact::Double) {
@@ -478,18 +487,18 @@ mod tests {
     #[test]
     fn rates_match_the_plan() {
         // In phase 2 only v of the swing leg (and the stance leg's
-        // compensation) moves: the swing foot rises h in 1 s with the
-        // quintic, peak rate 1.875 h/s at τ = ½; the central difference at
-        // dt = 0.02 s falls short of it by its truncation, dt²/6·|s'''(½)|·h
-        // = dt²/6·30·h = 0.002h against 1.875h: 1.07e-3 relative; 1.5e-3
-        // leaves room for α's small change (the CoG target does not move).
+        // compensation) moves: the swing foot rises h in T = 2 s with the
+        // quintic, peak rate 1.875 h/T at τ = ½; the central difference at
+        // dt = 0.02 s falls short of it by its truncation,
+        // dt²/6·|s'''(½)|·h/T³ = dt²/6·30·h/8 against 1.875h/2: 2.7e-4
+        // relative; 5e-4 leaves room for α's small change.
         let g = preset_on(0.0);
-        let s = g.samples.iter().find(|s| s.step == 1 && s.phase == 2 && (s.t - 1.5).abs() < 1e-9).unwrap();
+        let s = g.samples.iter().find(|s| s.step == 1 && s.phase == 2 && (s.t - 2.0).abs() < 1e-9).unwrap();
         // Left foot lifted: y_P = −z_L, v_Z = H − z_L; v_L = l cos α + n − v_Z rises with z_L.
         let h = GaitParams::preset().step_height;
-        let expected = 1.875 * h;
+        let expected = 1.875 * h / 2.0;
         let vl = s.rates.v_l;
-        assert!((vl - expected).abs() < 1.5e-3 * expected, "{vl} vs {expected}");
+        assert!((vl - expected).abs() < 5e-4 * expected, "{vl} vs {expected}");
     }
 
     #[test]
@@ -500,7 +509,10 @@ mod tests {
             (GaitParams { step_height: f64::NAN, ..GaitParams::preset() }, Quantity::StepHeight),
             (GaitParams { base_height: f64::INFINITY, ..GaitParams::preset() }, Quantity::BaseHeight),
             (GaitParams { steps: 0, ..GaitParams::preset() }, Quantity::Steps),
-            (GaitParams { phase_durations: [1.0, 0.0, 1.0, 1.0, 1.0, 1.0], ..GaitParams::preset() }, Quantity::PhaseDuration),
+            (
+                GaitParams { phase_durations: [1.0, 0.0, 1.0, 1.0, 1.0, 1.0], ..GaitParams::preset() },
+                Quantity::PhaseDuration,
+            ),
             (GaitParams { dt: 1e-6, ..GaitParams::preset() }, Quantity::Dt),
             (GaitParams { slope: 2.0, ..GaitParams::preset() }, Quantity::Slope),
         ];

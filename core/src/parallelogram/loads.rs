@@ -276,6 +276,7 @@ pub fn point(terms: &Terms, p0: [f64; 2], l: f64, q: &Coordinates) -> [f64; 2] {
 
 #[cfg(test)]
 mod tests {
+    #![allow(clippy::needless_range_loop)] // parts are indexed across parallel tables
     use super::*;
     use crate::parallelogram::forward::{Part, forward};
     use crate::parallelogram::test_model;
