@@ -18,7 +18,7 @@ use serde_json::{Value, json};
 /// or 4/dt² (accelerations, and what is computed from them), so they are
 /// held to 1e-12 times those factors (4e-10 and 1.6e-7), still far below
 /// any physical difference. `(prefix, relative, absolute)`.
-const LOOSER: [(&str, f64, f64); 17] = [
+const LOOSER: [(&str, f64, f64); 24] = [
     ("/joints/qd", 4e-10, 1e-15),
     ("/joints/qdd", 1.6e-7, 1e-15),
     // The multibody ZMP, the inverse dynamics and the sizing are computed
@@ -46,6 +46,17 @@ const LOOSER: [(&str, f64, f64); 17] = [
     // The base wrench residual is round-off itself (~1e-11 N): the builds
     // agree on its size, not its digits.
     ("/max_base_residual", 0.0, 1e-9),
+    // The parallelogram gait's rates and accelerations are central
+    // differences at its dt (0.05 s below: factors 40 and 1600 on the
+    // angles' round-off, inside the bounds above), and its loads and
+    // sizing are computed from them.
+    ("/rates", 4e-10, 1e-15),
+    ("/accelerations", 1.6e-7, 1e-15),
+    ("/loads", 1.6e-7, 1e-15),
+    ("/peak_loads", 1.6e-7, 1e-15),
+    ("/friction_needed", 1.6e-7, 1e-15),
+    ("/max_friction_needed", 1.6e-7, 1e-15),
+    ("/sizing", 1.6e-7, 1e-15),
 ];
 
 fn calls() -> Vec<Call> {
@@ -185,6 +196,23 @@ fn calls() -> Vec<Call> {
             json!({"drive": {"type": "parallel_ankle"}, "range": [-0.5, 0.5], "samples": 5,
                    "actuator_limits": {"effort": 8.5, "speed": 42.0}}),
         ),
+        call("parallelogram_preset", Value::Null),
+        call(
+            "parallelogram_configuration",
+            json!({"x_p_m": 0.03, "v_z_m": 0.09, "x_t_m": 0.015, "slope_rad": 0.1396, "method": "two_pass"}),
+        ),
+        call(
+            "parallelogram_configuration",
+            json!({"x_p_m": 0.03, "y_p_m": -0.02, "v_z_m": 0.07, "x_t_m": 0.03, "slope_rad": -0.1396,
+                   "support": "right", "method": "exact"}),
+        ),
+        call("parallelogram_configuration", json!({"x_p_m": 0.5, "v_z_m": 0.09, "x_t_m": 0.1})),
+        call(
+            "parallelogram_forward",
+            json!({"coordinates": {"alpha_rad": 0.2, "beta_rad": -1.2, "v_l_m": 0.05, "v_p_m": 0.05}, "slope_rad": 0.1}),
+        ),
+        call("parallelogram_gait", json!({"steps": 1, "dt_s": 0.05, "slope_rad": 0.1396, "points": false})),
+        call("parallelogram_turn", json!({"profile": {"type": "trapezoid", "ramp_s": 0.1}, "slope_rad": 0.1})),
     ]);
     calls
 }
@@ -221,6 +249,11 @@ fn server_and_wasm_give_equal_answers() {
         "list_actuators",
         "size_actuators",
         "evaluate_drive",
+        "parallelogram_preset",
+        "parallelogram_configuration",
+        "parallelogram_forward",
+        "parallelogram_gait",
+        "parallelogram_turn",
     ] {
         assert!(calls.iter().any(|c| c.op == op), "parity does not cover {op}");
     }

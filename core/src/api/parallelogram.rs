@@ -910,9 +910,7 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest) -> Result<Parallelogram
     let mu = positive_mu(req.friction_coefficient, "/friction_coefficient")?;
     let g = gait(&model, &params).map_err(|e| problem(e, &gait_pointer))?;
     let s = &g.samples;
-    let pts = |f: &dyn Fn(&GaitSample) -> SagittalPoint| {
-        s.iter().map(f).map(|p| [p.x, p.z]).collect::<Vec<[f64; 2]>>()
-    };
+    let pts = |f: &dyn Fn(&GaitSample) -> SagittalPoint| s.iter().map(f).map(|p| [p.x, p.z]).collect::<Vec<[f64; 2]>>();
     let quasi = EffortSeries::of(s.iter().map(|x| x.loads.quasi_static));
     let stat = EffortSeries::of(s.iter().map(|x| x.loads.static_));
     let coordinates = CoordinateSeries::of(s.iter().map(|x| x.configuration.coordinates));
@@ -1293,17 +1291,38 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest) -> Result<Parallelogram
 mod tests {
     use super::*;
 
-    fn default_gait() -> ParallelogramGaitRequest {
-        serde_json::from_str("{}").unwrap()
+    #[test]
+    fn gait_sizes_the_four_actuators_on_the_same_loads() {
+        // The sizing runs on the gait's own series: its peak effort per
+        // actuator is the gait's peak quasi-static load, to rounding.
+        let r = parallelogram_gait(serde_json::from_str("{}").unwrap()).unwrap();
+        assert_eq!(r.sizing.joints.len(), 4);
+        for (j, peak) in r.sizing.joints.iter().zip(&r.peak_loads) {
+            assert_eq!(j.joints, vec![peak.actuator.clone()]);
+            let e = j.reports[0].peak_effort;
+            assert!((e - peak.quasi_static).abs() < 1e-12 * peak.quasi_static.max(1.0), "{e} vs {peak:?}");
+        }
+        // The paper's ankle servo holds the preset's ankle loads.
+        assert_eq!(r.sizing.joints[0].verdict, "pass", "{}", r.sizing.joints[0].reason);
+        assert!(r.min_margin_m > 0.0 && r.base_height_range_m[1] - r.base_height_range_m[0] < 1e-15);
     }
 
     #[test]
-    fn probe() {
-        let r = parallelogram_gait(default_gait()).unwrap();
-        for j in &r.sizing.joints {
-            eprintln!("{:?} {} {} {:?}", j.joints, j.verdict, j.reason, j.recommendation.as_ref().map(|x| &x.id));
-        }
-        eprintln!("{:?}", r.peak_loads);
-        eprintln!("{:?}", r.sizing.warnings);
+    fn turn_is_the_cores_and_the_hs82mg_passes() {
+        // The paper's case: the core's measured quintic peak (turn.rs,
+        // closed form, 1e-9 relative), and the HS-82MG's verdict.
+        let r = parallelogram_turn(serde_json::from_str("{}").unwrap()).unwrap();
+        assert!((r.peak_torque_nm / 1.2433063874141854e-3 - 1.0).abs() < 1e-9, "{}", r.peak_torque_nm);
+        assert_eq!(r.sizing.joints[0].verdict, "pass", "{}", r.sizing.joints[0].reason);
+        assert!(!r.pad_slips);
+        assert_eq!(r.yaw_inertia_source, "computed");
+    }
+
+    #[test]
+    fn model_round_trips_through_the_wire_type() {
+        let p = ParallelogramParams::preset();
+        assert_eq!(ParallelogramModelIn::from(&p).params(), p);
+        assert_eq!(model_pointer("masses/z"), "/model/masses_kg/z");
+        assert_eq!(model_pointer("sole_length"), "/model/sole_length_m");
     }
 }
