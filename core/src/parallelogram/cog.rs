@@ -1,7 +1,7 @@
 //! Placing the CoG on flat ground (seed 000 eqs 49–54): α from the
 //! desired CoG x-position x_T, then β, v_L, v_P by the IK.
 //!
-//! With the part CoGs of eqs 12–19 (see [`super::forward`]) and
+//! With the part CoGs of eqs 12–19 (see [`mod@super::forward`]) and
 //! `l sin β = x_P + l sin α` (eq 53):
 //!
 //! ```text
@@ -35,7 +35,7 @@ use super::inverse::{FootTarget, inverse};
 use super::model::ParallelogramModel;
 
 /// Eqs 51 and 58: the total CoG in g0 of configuration `q`, as the paper
-/// sums it (equal to [`super::forward`]'s `ground.cog`) \[m\].
+/// sums it (equal to [`mod@super::forward`]'s `ground.cog`) \[m\].
 pub fn cog_closed_form(model: &ParallelogramModel, q: &Coordinates) -> SagittalPoint {
     let p = model.params();
     let (d, o, m) = (p.dimensions, p.cog_offsets, p.masses);

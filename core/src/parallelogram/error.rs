@@ -5,7 +5,7 @@
 //! problems, made once when a model is built) and
 //! [`ParallelogramError::AtSample`] (a gait's or a turn's failing sample,
 //! boxed once when it stops) own heap memory; every error a per-sample
-//! call ([`super::forward`], [`super::inverse`], [`super::configuration`])
+//! call ([`mod@super::forward`], [`mod@super::inverse`], [`super::configuration`])
 //! can return is plain data.
 
 use std::fmt;

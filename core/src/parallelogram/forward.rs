@@ -249,7 +249,7 @@ pub struct Pose {
 impl Pose {
     /// The right sole centre (x_P, y_P) and the base height v_Z above the
     /// left sole's plane, read from the ground frame: what
-    /// [`super::inverse`] takes.
+    /// [`mod@super::inverse`] takes.
     pub fn foot_target(&self) -> FootTarget {
         let sole = self.ground.joint(Joint::RightSole);
         FootTarget { x_p: sole.x, y_p: sole.z, v_z: self.ground.joint(Joint::Base).z }

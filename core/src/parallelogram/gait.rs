@@ -42,7 +42,7 @@
 //! (Fig. 15: "exactly in the middle above the foot"); in phase 6 it moves
 //! to the new stance sole. The rates and accelerations of α, β, v_L, v_P
 //! are central differences over the samples (O(dt²); the gait starts and
-//! ends at rest), and the loads follow by [`super::loads`].
+//! ends at rest), and the loads follow by [`mod@super::loads`].
 //!
 //! # Static stability
 //!

@@ -27,7 +27,7 @@
 //! actuators apply \[N\], positive extending.
 //!
 //! Every point of the chain is, in g0 (the left sole's frame; see
-//! [`super::forward`]),
+//! [`mod@super::forward`]),
 //!
 //! ```text
 //! p = p₀ + c_α l (−sin α, cos α) + c_β l (sin β, −cos β) + (0, −c_L v_L + c_P v_P)
@@ -35,7 +35,7 @@
 //!
 //! with c ∈ {0, ½, 1} per part (the table in [`PART_TERMS`]); J and J̇ q̇
 //! follow in closed form. The test `jacobian_matches_finite_differences`
-//! checks them against the chain of [`super::forward`].
+//! checks them against the chain of [`mod@super::forward`].
 //!
 //! # Double support
 //!
@@ -264,7 +264,7 @@ fn split(jr: &[[f64; 4]; 2], tau: &[f64; 4], total: [f64; 2], l: f64) -> [f64; 2
 
 /// Where a point with `terms` and constant part `p0` is in g0 (the module
 /// doc's form), for the tests and for anyone who wants the same
-/// positions as [`super::forward`] without the chain.
+/// positions as [`mod@super::forward`] without the chain.
 pub fn point(terms: &Terms, p0: [f64; 2], l: f64, q: &Coordinates) -> [f64; 2] {
     let (sa, ca) = q.alpha.sin_cos();
     let (sb, cb) = q.beta.sin_cos();

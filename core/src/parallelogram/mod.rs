@@ -27,14 +27,19 @@
 //! - [`model`]: the parameters (n, h, l; ch_x … h_y; the eight masses;
 //!   angle and stroke ranges; sole length), validation by field, the
 //!   preset with every number's reason;
-//! - [`forward`]: eqs 1–19 (flat) and 20–38 (slope): every joint point and
+//! - [`mod@forward`]: eqs 1–19 (flat) and 20–38 (slope): every joint point and
 //!   part CoG and the total CoG, in the ground frame g0 and the gravity
 //!   frame gG, as a chain of SE(2) products;
-//! - [`inverse`]: eqs 39–48: β, v_L, v_P from α, v_Z and (x_P, y_P);
+//! - [`mod@inverse`]: eqs 39–48: β, v_L, v_P from α, v_Z and (x_P, y_P);
 //! - [`cog`]: eqs 49–54: α from the desired CoG x-position on flat ground;
 //! - [`slope`]: eqs 55–78: the configuration that keeps the CoG's
 //!   vertical projection on the desired point on a slope, by the paper's
-//!   two-pass method or exactly, with the deviations measured.
+//!   two-pass method or exactly, with the deviations measured;
+//! - [`mod@gait`]: the static gait of Fig. 10 (six phases a step), flat and on
+//!   slopes, with the static-stability margin and the base height;
+//! - [`mod@loads`]: the actuator efforts along it by virtual work (static and
+//!   with the motion's inertia);
+//! - [`mod@turn`]: the turn on the rotating foot pad (§7.1).
 //!
 //! Every solver takes the model by reference and returns plain data
 //! (`Copy`) or a [`ParallelogramError`] naming the quantity at fault; no
@@ -69,7 +74,7 @@
 //!    6): it lacks the sole offset. The right sole centre is
 //!    `G6 · T(−h, −n)`, the mirror of eq 2, and eqs 41 and 46 define
 //!    x_P, y_P as point 6 minus point 1 — the same thing because both feet
-//!    have the same (h, n) ([`forward`]'s `chain_matches_the_printed_closed_forms`).
+//!    have the same (h, n) ([`mod@forward`]'s `chain_matches_the_printed_closed_forms`).
 //! 3. **Eq 19** prints the right foot's CoG without its offsets; with
 //!    them it is `(l sin β − l sin α + h − ch_x, l cos α − l cos β + n −
 //!    v_L + v_P − ch_y)`, as eq 38 and eq 50 have it. Eq 18 (N_P's CoG)
@@ -124,6 +129,45 @@
 //! after pass 1 and ten times inside its "±0.1 mm" after pass 2 on the
 //! preset over −8°…+8°; the exact solve is at round-off. The numbers and
 //! how they were measured are in [`slope`].
+
+//! # The actuator loads against the paper's (§7)
+//!
+//! The preset's gait ([`gait::GaitParams::preset`], two 40 mm steps, our
+//! dimensions and made-part masses) needs at most 0.159 N·m at an ankle
+//! on flat ground (0.149 N·m up 8°, 0.173 N·m down 8°), 6.50 N in a
+//! linear actuator, and, turning 30° in 2 s with the quintic, 1.24 N·mm at
+//! the pad ([`mod@turn`]); the paper's SolidWorks Motion run reads 585 N·mm,
+//! 12 N and 28.5 N·mm. The differences are explained, not fitted:
+//!
+//! - **Linear actuator.** In single support it carries everything hung
+//!   below its top pivot, g·(m_Z + m_H + the other leg): 0.660 kg → 6.47 N
+//!   static here. The paper's 12 N is that of ≈ 1.22 kg: its robot is
+//!   heavier than the preset (its polycarbonate parts' masses came from
+//!   its CAD model and are not given), or its run was dynamic at the
+//!   phase changes (below).
+//! - **Ankle.** The static ankle torque is the carried weight times the
+//!   horizontal distance of its CoG from the ankle pivot, which the
+//!   dimensions n, h, l and the offsets set — none given in the paper.
+//!   0.149 N·m for 0.788 kg is a 19 mm lever arm; 585 N·mm for the
+//!   ≈ 1.2 kg above would be ≈ 50 mm: a larger robot, or a pivot further
+//!   from the sole centre than our h = 10 mm.
+//! - **Double support** is statically indeterminate (the loop closes
+//!   through the ground, [`mod@loads`]): position-controlled servos in a
+//!   closed loop share the load by their stiffness, and a multibody solver
+//!   driven by data-point motor functions (piecewise-linear positions,
+//!   speed steps at every point) produces internal forces and
+//!   acceleration spikes that a static analysis does not have. The
+//!   paper's peak ankle torque at 9.95 s is at such a transition; our
+//!   least-effort split gives the lower bound a controller can reach.
+//! - **Pad.** The inertial torque of a smooth turn is small; a command
+//!   that jumps to constant speed within 15 ms needs the paper's
+//!   28.5 N·mm ([`mod@turn`]'s table).
+//!
+//! With the paper's own loads the sizing reproduces its verdicts (golden
+//! case `seed000_actuator_checks`); with ours, the HS-645MG passes with
+//! margin ×4 (the HS-82MG would do), and the L12-100-50 fails its 20 %
+//! duty cycle: in a static gait the linear actuators move about half the
+//! time (the paper does not check duty).
 
 pub mod cog;
 pub mod error;

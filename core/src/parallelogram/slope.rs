@@ -43,7 +43,7 @@
 //!   ground A = 0 and both passes are eq 54: exact.
 //! - **Exact**: the same condition with v_P(α) kept, solved for α by a
 //!   bracketed Newton–bisection on the CoG of the full chain
-//!   ([`super::forward`]), residual `r(α) = (x_c − x_T) cos(slope) −
+//!   ([`mod@super::forward`]), residual `r(α) = (x_c − x_T) cos(slope) −
 //!   (y_c − z_s) sin(slope)` (the horizontal offset of the CoG from the
 //!   desired point, in gG). The bracket is the α interval on which α and
 //!   β are both within the model's angle range
