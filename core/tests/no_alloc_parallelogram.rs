@@ -20,7 +20,7 @@ fn parallelogram_samples_allocate_nothing() {
     let _profiler = dhat::Profiler::builder().testing().build();
     let model = ParallelogramModel::preset();
     let mut checksum = 0.0;
-    let mut sample = |k: usize| {
+    let sample = |k: usize| {
         let t = k as f64 * 0.01;
         let slope = 0.14 * (0.3 * t).sin();
         let (support, y_p, v_z) = if k % 2 == 0 { (Side::Left, 0.01, 0.09) } else { (Side::Right, -0.01, 0.08) };
