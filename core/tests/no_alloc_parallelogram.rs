@@ -23,11 +23,12 @@ fn parallelogram_samples_allocate_nothing() {
     let sample = |k: usize| {
         let t = k as f64 * 0.01;
         let slope = 0.14 * (0.3 * t).sin();
-        let (support, y_p, v_z) = if k % 2 == 0 { (Side::Left, 0.01, 0.09) } else { (Side::Right, -0.01, 0.08) };
+        let (support, y_p, v_z) =
+            if k.is_multiple_of(2) { (Side::Left, 0.01, 0.09) } else { (Side::Right, -0.01, 0.08) };
         let x_p = 0.03 * (0.5 * t).sin();
         let input =
             ConfigurationInput { x_p, y_p, v_z, x_t: if support == Side::Left { 0.0 } else { x_p }, slope, support };
-        let method = if k % 3 == 0 { Method::Exact } else { Method::TwoPass };
+        let method = if k.is_multiple_of(3) { Method::Exact } else { Method::TwoPass };
         let c = configuration(&model, &input, method).unwrap();
         let pose = forward(&model, c.coordinates, slope).unwrap();
         let rates = Coordinates { alpha: 0.1, beta: -0.1, v_l: 0.01, v_p: 0.0 };
