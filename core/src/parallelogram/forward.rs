@@ -223,7 +223,8 @@ impl FramePoints {
         self.parts[part.index()]
     }
 
-    fn rotated(&self, angle: f64) -> FramePoints {
+    /// Every point rotated by `angle` \[rad\] about the origin.
+    pub(crate) fn rotated(&self, angle: f64) -> FramePoints {
         FramePoints {
             joints: self.joints.map(|p| p.rotated(angle)),
             parts: self.parts.map(|p| p.rotated(angle)),

@@ -287,14 +287,6 @@ fn offset(points: &FramePoints, by: SagittalPoint) -> FramePoints {
     FramePoints { joints: points.joints.map(add), parts: points.parts.map(add), cog: add(points.cog) }
 }
 
-fn rotated(points: &FramePoints, angle: f64) -> FramePoints {
-    FramePoints {
-        joints: points.joints.map(|p| p.rotated(angle)),
-        parts: points.parts.map(|p| p.rotated(angle)),
-        cog: points.cog.rotated(angle),
-    }
-}
-
 /// Generates the static gait of `params` for `model` (module doc). The
 /// first configuration that cannot be solved is the error, with its step,
 /// phase and time.
@@ -325,7 +317,7 @@ pub fn gait(model: &ParallelogramModel, params: &GaitParams) -> Result<Gait, Par
             error: Box::new(e),
         })?;
         let ground = offset(&c.pose.ground, left);
-        let gravity = rotated(&ground, params.slope);
+        let gravity = ground.rotated(params.slope);
         let cog_projection = ground.cog.x - ground.cog.z * tan;
         let support = match contact {
             Contact::Double => [left.x.min(right.x) - half, left.x.max(right.x) + half],
