@@ -14,6 +14,10 @@
 //!   knee fails its speed check), swap the knees' actuators until it
 //!   passes, flip to kg·cm, mark the knee drive's lever-arm peak, export the
 //!   CSV and restore the sizing from its permalink.
+//! - Parallelogram page: tilt seed 000's biped to 8° (α follows, the
+//!   two-pass CoG miss under 0.1 mm), see an infeasible x_P named, run and
+//!   animate the static gait (plots, a positive margin, four actuators
+//!   sized), turn on the pad (a peak torque), restore from the permalink.
 
 use gaitlab_server::Config;
 use gaitlab_tests::{TestServer, repo_root};
@@ -75,4 +79,14 @@ fn actuators_page_sizes_the_forrest_walk_and_fixes_its_knees() {
     assert_eq!(report["knee"]["verdict"], "fail", "{report}");
     assert_eq!(report["switched"]["overall"], "pass", "{report}");
     assert!(report["knee_drive"]["peakDeg"].as_f64().is_some_and(|d| (d + 60.45).abs() < 0.05), "{report}");
+}
+
+#[test]
+fn parallelogram_page_solves_configurations_walks_and_turns() {
+    let report = run_page_test("parallelogram-page.mjs", "parallelogram-page.png");
+    assert!(report["configuration"]["pass2M"].as_f64().is_some_and(|m| m.abs() < 1e-4), "{report}");
+    assert!(report["infeasible"].as_str().is_some_and(|s| s.contains("x_P")), "{report}");
+    assert!(report["gait"]["minMarginM"].as_f64().is_some_and(|m| m > 0.0), "{report}");
+    assert_eq!(report["gait"]["sizing"].as_array().map(Vec::len), Some(4), "{report}");
+    assert!(report["turn"]["peakTorqueNm"].as_f64().is_some_and(|t| t > 0.0), "{report}");
 }

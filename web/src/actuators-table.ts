@@ -15,7 +15,7 @@ import type { ActuatorReportOut, ActuatorSpec, CheckOut, JointSizingOut, SizingR
 
 /** The checks, in the table's column order. */
 export const CHECKS = ["peak", "rms", "torque_speed", "speed", "duty_cycle", "holding"] as const;
-const CHECK_LABEL: Record<(typeof CHECKS)[number], string> = {
+export const CHECK_LABEL: Record<(typeof CHECKS)[number], string> = {
   peak: "peak",
   rms: "RMS (continuous)",
   torque_speed: "torque–speed envelope",
@@ -43,13 +43,14 @@ export function resultOf(response: SizingResponse | undefined, joints: readonly 
   return response?.joints.find((j) => j.joints.length === joints.length && j.joints.every((n, i) => n === joints[i]));
 }
 
-function badge(verdict: string): HTMLElement {
+/** A verdict as a coloured badge (the Parallelogram page's sizing table uses it too). */
+export function badge(verdict: string): HTMLElement {
   const cls = verdict === "pass" ? "badge-pass" : verdict === "fail" ? "badge-fail" : "badge-none";
   return html("span", { className: `badge ${cls}`, text: verdict === "not_sized" ? "not sized" : verdict });
 }
 
-/** A check's cell: its margin coloured by its verdict, its worst time; its reason on hover. */
-function checkCell(check: CheckOut | undefined): HTMLTableCellElement {
+/** A check's cell: its margin coloured by its verdict, its worst time; its reason on hover (shared with the Parallelogram page). */
+export function checkCell(check: CheckOut | undefined): HTMLTableCellElement {
   const cell = html("td", { className: "num act-check" });
   if (check === undefined) {
     cell.append(html("span", { className: "muted", text: "—" }));

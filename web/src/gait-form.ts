@@ -104,7 +104,8 @@ export type PlanRole = "main" | "compare";
 
 type Json = Record<string, unknown>;
 
-function getPointer(root: unknown, pointer: string): unknown {
+/** The value at a JSON pointer of `root` (undefined where the path stops). */
+export function getPointer(root: unknown, pointer: string): unknown {
   let node: unknown = root;
   for (const part of pointer.split("/").slice(1)) {
     if (node === null || typeof node !== "object") return undefined;
@@ -113,7 +114,8 @@ function getPointer(root: unknown, pointer: string): unknown {
   return node;
 }
 
-function setPointer(root: Json, pointer: string, value: unknown): void {
+/** Sets the value at a JSON pointer of `root`, making the objects on the way. */
+export function setPointer(root: Json, pointer: string, value: unknown): void {
   const parts = pointer.split("/").slice(1);
   let node = root;
   for (const part of parts.slice(0, -1)) {

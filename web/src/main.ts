@@ -6,14 +6,15 @@ import { ActuatorsPage } from "./actuators-page";
 import { CoreClient } from "./core";
 import { ErrorBox } from "./errors";
 import { GaitPage } from "./gait-page";
+import { ParallelogramPage } from "./parallelogram-page";
 import { RobotPage } from "./robot-page";
 import { StabilityPage } from "./stability-page";
 
 /** Pages that exist; the others are listed in the navigation as planned. */
-const ROUTES = ["robot", "gait", "stability", "actuators"] as const;
+const ROUTES = ["robot", "gait", "stability", "actuators", "parallelogram"] as const;
 type Route = (typeof ROUTES)[number];
 
-/** The page a hash names: `#/gait?s=…` is the Gait page with a state (`#/actuators?s=…` the Actuators page's). */
+/** The page a hash names: `#/gait?s=…` is the Gait page with a state (`#/actuators?s=…` the Actuators page's, `#/parallelogram?s=…` the Parallelogram page's). */
 function currentRoute(): Route {
   const name = location.hash.replace(/^#\/?/, "").split("?")[0] ?? "";
   return (ROUTES as readonly string[]).includes(name) ? (name as Route) : "robot";
@@ -22,6 +23,7 @@ function currentRoute(): Route {
 let gaitPage: GaitPage | undefined;
 let stabilityPage: StabilityPage | undefined;
 let actuatorsPage: ActuatorsPage | undefined;
+let parallelogramPage: ParallelogramPage | undefined;
 let shownRoute: Route | undefined;
 
 function route(errors: ErrorBox): void {
@@ -41,6 +43,7 @@ function route(errors: ErrorBox): void {
   else gaitPage?.hide();
   if (active === "stability") stabilityPage?.show();
   if (active === "actuators") actuatorsPage?.show(location.hash);
+  if (active === "parallelogram") parallelogramPage?.show(location.hash);
 }
 
 async function main(): Promise<void> {
@@ -59,13 +62,16 @@ async function main(): Promise<void> {
     const robot = new RobotPage(core, errors, (model, label) => gait.addModel(model, label));
     const stability = new StabilityPage(core, errors, () => gait.input());
     const actuators = new ActuatorsPage(core, errors, () => gait.input());
-    await Promise.all([robot.start(), gait.start(), stability.start(), actuators.start()]);
+    const parallelogram = new ParallelogramPage(core, errors);
+    await Promise.all([robot.start(), gait.start(), stability.start(), actuators.start(), parallelogram.start()]);
     gaitPage = gait;
     stabilityPage = stability;
     actuatorsPage = actuators;
+    parallelogramPage = parallelogram;
     if (currentRoute() === "gait") gait.show(location.hash);
     if (currentRoute() === "stability") stability.show();
     if (currentRoute() === "actuators") actuators.show(location.hash);
+    if (currentRoute() === "parallelogram") parallelogram.show(location.hash);
   } catch (error) {
     if (status !== null) {
       status.textContent = "WebAssembly core unavailable";

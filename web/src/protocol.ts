@@ -19,6 +19,15 @@ import type {
   Health,
   MultibodyZmpRequest,
   MultibodyZmpResponse,
+  ParallelogramConfigurationRequest,
+  ParallelogramConfigurationResponse,
+  ParallelogramForwardRequest,
+  ParallelogramForwardResponse,
+  ParallelogramGaitRequest,
+  ParallelogramGaitResponse,
+  ParallelogramPreset,
+  ParallelogramTurnRequest,
+  ParallelogramTurnResponse,
   Problem,
   PushRequest,
   PushResponse,
@@ -74,6 +83,16 @@ export interface Operations {
   size_actuators: { arg: SizingRequest; body: SizingResponse };
   /** `POST /v1/drives/evaluate`: a drive (ratio, lever arm, limits at the joint) along its range. */
   evaluate_drive: { arg: DriveEvaluateRequest; body: DriveEvaluateResponse };
+  /** `GET /v1/parallelogram/preset`: seed 000's parallelogram biped as the core models it, and the names of its points. */
+  parallelogram_preset: { arg: null; body: ParallelogramPreset };
+  /** `POST /v1/parallelogram/configuration`: α, β, v_L, v_P that put the CoG's vertical projection on x_T (two-pass or exact). */
+  parallelogram_configuration: { arg: ParallelogramConfigurationRequest; body: ParallelogramConfigurationResponse };
+  /** `POST /v1/parallelogram/forward`: every point of given coordinates, flat or on a slope. */
+  parallelogram_forward: { arg: ParallelogramForwardRequest; body: ParallelogramForwardResponse };
+  /** `POST /v1/parallelogram/gait`: seed 000's static gait (Fig. 10), its margins, loads and actuator sizing. */
+  parallelogram_gait: { arg: ParallelogramGaitRequest; body: ParallelogramGaitResponse };
+  /** `POST /v1/parallelogram/turn`: a turn on the rotating foot pad (seed 000 §7.1): the pad servo's angle and torque, grip, sizing. */
+  parallelogram_turn: { arg: ParallelogramTurnRequest; body: ParallelogramTurnResponse };
 }
 
 export type Op = keyof Operations;

@@ -7,7 +7,9 @@
 // under the required margin), time bands (saturation) and a support-phase
 // ribbon are drawn under the curves. The x axis is time unless `decor.x`
 // names another (the Actuators page plots a knee drive against the knee
-// angle). Display code only: every value comes from the core.
+// angle). An area between two curves can be shaded (the Parallelogram
+// page's support interval). Display code only: every value comes from the
+// core.
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
 import { html } from "./dom";
@@ -33,6 +35,8 @@ export interface PlotDecor {
   ribbon?: readonly { t0: number; t1: number; fill: string }[];
   /** Vertical lines (s). */
   vLines?: readonly { t: number; color: string; dash?: number[] }[];
+  /** Areas shaded between two of the series (indices into the series list): an interval that moves with time. */
+  fills?: readonly { upper: number; lower: number; fill: string }[];
   /** Keep these values inside the y range (display units). */
   include?: readonly number[];
   /** A fixed y range (display units) instead of the data's: curves that run off to infinity are clipped. */
@@ -103,7 +107,7 @@ export class SeriesPlot {
       this.values.replaceChildren();
       return;
     }
-    const { hLines = [], zones = [], bands = [], ribbon = [], vLines = [], include = [], yRange } = decor;
+    const { hLines = [], zones = [], bands = [], ribbon = [], vLines = [], include = [], yRange, fills = [] } = decor;
     this.xAxis = decor.x === undefined ? { symbol: "t", unit: " s", digits: 3 } : decor.x;
     const opts: uPlot.Options = {
       width: Math.max(this.host.clientWidth, 200),
@@ -129,6 +133,7 @@ export class SeriesPlot {
         ...series.map((s) => ({ label: s.label, stroke: s.color, width: s.width ?? 1.6, dash: s.dash ?? [], points: { show: false }, spanGaps: false })),
       ],
       legend: { show: false },
+      bands: fills.map((f) => ({ series: [f.upper + 1, f.lower + 1] as [number, number], fill: f.fill })),
       cursor: { y: false, sync: { key: this.syncKey, setSeries: false }, drag: { x: true, y: false }, points: { show: false } },
       hooks: {
         drawClear: [

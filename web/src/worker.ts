@@ -96,6 +96,16 @@ function call(request: WorkerRequest): Answer {
       return json(core.size_actuators(JSON.stringify(request.arg)));
     case "evaluate_drive":
       return json(core.evaluate_drive(JSON.stringify(request.arg)));
+    case "parallelogram_preset":
+      return json(core.parallelogram_preset());
+    case "parallelogram_configuration":
+      return json(core.parallelogram_configuration(JSON.stringify(request.arg)));
+    case "parallelogram_forward":
+      return json(core.parallelogram_forward(JSON.stringify(request.arg)));
+    case "parallelogram_gait":
+      return json(core.parallelogram_gait(JSON.stringify(request.arg)));
+    case "parallelogram_turn":
+      return json(core.parallelogram_turn(JSON.stringify(request.arg)));
   }
 }
 
