@@ -8,6 +8,7 @@ use gaitlab_core::api::drives::{MAX_CURVE_SAMPLES, MAX_GRID_SAMPLES};
 use gaitlab_core::api::limits::{MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES, MAX_URDF_BYTES};
 use gaitlab_core::api::motion::MAX_TRAJECTORY_SAMPLES;
 use gaitlab_core::parallelogram::gait::{MAX_GAIT_SAMPLES, MAX_GAIT_STEPS};
+use gaitlab_core::parallelogram::turn::MAX_TURN_SAMPLES;
 use utoipa::OpenApi as _;
 use utoipa::openapi::{HttpMethod, OpenApi, Ref, RefOr, ResponseBuilder, content::ContentBuilder};
 
@@ -56,7 +57,7 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          {MAX_LINKS} links, ≤ {MAX_JOINTS} joints, ≤ {MAX_FRAMES} frames, ≤ {MAX_POLYGON_VERTICES} sole \
          vertices; URDF text ≤ {MAX_URDF_BYTES} bytes. Explicit joint trajectories ≤ {MAX_TRAJECTORY_SAMPLES} \
          samples; drive curves ≤ {MAX_CURVE_SAMPLES} samples, ankle grids ≤ {MAX_GRID_SAMPLES}² poses; \
-         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples.",
+         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples.",
         body = config.max_body_bytes,
         timeout = config.solve_timeout.as_secs_f64(),
     ));
