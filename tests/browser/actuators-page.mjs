@@ -23,56 +23,14 @@
 // longer than 15 s.
 import { mkdir, readFile } from "node:fs/promises";
 import path from "node:path";
-import { chromium } from "playwright-core";
+import { WAIT_MS, attr, fail, finish, launch, main, numberOf, start, text, waitFor as waitForStatus } from "./harness.mjs";
 
-const WAIT_MS = 15_000;
-const TOTAL_MS = 150_000;
+const { baseUrl, screenshotPath } = start("actuators-page", 150_000);
 const NM_PER_KGCM = 0.0980665;
 
-const [baseUrlArg, screenshotPath] = process.argv.slice(2);
-if (baseUrlArg === undefined || screenshotPath === undefined) {
-  process.stderr.write("usage: node tests/browser/actuators-page.mjs <baseUrl> <screenshotPath>\n");
-  process.exit(2);
-}
-const baseUrl = new URL(baseUrlArg.endsWith("/") ? baseUrlArg : `${baseUrlArg}/`);
+/** Waits until `fn(arg)` is true, or fails with `what` and the page's status lines. */
+const waitFor = (page, fn, arg, what) => waitForStatus(page, fn, arg, what, ["#act-status", "#act-knee-status", "#error-box"]);
 
-let browser;
-
-async function fail(reason) {
-  process.stderr.write(`actuators-page: FAIL: ${reason}\n`);
-  try {
-    await browser?.close();
-  } catch {
-    // Closing is best effort once the test has failed.
-  }
-  process.exit(1);
-}
-
-const deadline = setTimeout(() => void fail(`the run took longer than ${TOTAL_MS / 1000} s`), TOTAL_MS);
-
-/** The host a request goes to; `null` for URLs that are not network requests. */
-function hostOf(url) {
-  if (url.startsWith("data:")) return null;
-  if (url.startsWith("blob:")) return new URL(url.slice(5)).host;
-  return new URL(url).host;
-}
-
-/** Waits until `fn(arg)` is true in the page, or fails with `what`. */
-async function waitFor(page, fn, arg, what) {
-  try {
-    await page.waitForFunction(fn, arg, { timeout: WAIT_MS });
-  } catch {
-    const status = await page.evaluate(() =>
-      ["#act-status", "#act-knee-status", "#error-box"].map((s) => `${s}: ${document.querySelector(s)?.textContent?.replace(/\s+/g, " ").trim()}`).join(" | "),
-    );
-    await fail(`${what}: not within ${WAIT_MS / 1000} s (${status})`);
-  }
-}
-
-const attr = async (page, selector, name) => (await page.getAttribute(selector, name)) ?? "";
-const text = async (page, selector) => ((await page.textContent(selector)) ?? "").replace(/\s+/g, " ").trim();
-/** A displayed number: a true minus sign and no thousands separators. */
-const numberOf = (shown) => Number(shown.replace("\u2212", "-").replace(/,/g, ""));
 
 const runsOf = async (page) => Number(await attr(page, "#page-actuators", "data-runs"));
 
@@ -108,47 +66,7 @@ const tableRows = (page) =>
 const rowOf = (rows, joint) => rows.find((r) => r.joint === joint && r.motor === 0);
 
 async function run() {
-  browser = await chromium.launch({
-    executablePath: "/usr/bin/chromium",
-    args: [
-      "--headless",
-      "--no-sandbox",
-      "--disable-gpu",
-      "--disable-quic",
-      "--no-first-run",
-      "--disable-background-networking",
-      "--disable-component-update",
-      "--disable-sync",
-    ],
-    timeout: WAIT_MS,
-  });
-  const context = await browser.newContext({ viewport: { width: 1600, height: 1000 }, acceptDownloads: true });
-
-  const foreignRequests = [];
-  const apiRequests = [];
-  const consoleErrors = [];
-  const badResponses = [];
-  const seenMessages = new WeakSet();
-  const onConsole = (message) => {
-    if (seenMessages.has(message)) return;
-    seenMessages.add(message);
-    if (message.type() === "error" || message.type() === "warning") consoleErrors.push(`${message.type()}: ${message.text()}`);
-  };
-  context.on("request", (request) => {
-    const host = hostOf(request.url());
-    if (host !== null && host !== baseUrl.host) foreignRequests.push(request.url());
-    const { pathname } = new URL(request.url());
-    if (host === baseUrl.host && (pathname.startsWith("/v1/") || pathname === "/healthz")) apiRequests.push(request.url());
-  });
-  context.on("response", (response) => {
-    if (response.status() >= 400) badResponses.push(`${response.status()} ${response.url()}`);
-  });
-
-  const page = await context.newPage();
-  page.setDefaultTimeout(WAIT_MS);
-  page.on("console", onConsole);
-  page.on("worker", (worker) => worker.on("console", onConsole));
-  page.on("pageerror", (error) => consoleErrors.push(`pageerror: ${error.message}`));
+  const { context, page, guards } = await launch(baseUrl, { acceptDownloads: true });
   const loadStart = Date.now();
   await page.goto(new URL("#/actuators", baseUrl).href, { waitUntil: "load", timeout: WAIT_MS });
   await page.waitForSelector("#page-actuators:not([hidden])", { state: "attached" });
@@ -270,13 +188,7 @@ async function run() {
   await mkdir(path.dirname(path.resolve(screenshotPath)), { recursive: true });
   await page.screenshot({ path: screenshotPath, fullPage: true });
 
-  await browser.close();
-  clearTimeout(deadline);
-
-  if (foreignRequests.length > 0) await fail(`requests to other hosts: ${foreignRequests.join(", ")}`);
-  if (apiRequests.length > 0) await fail(`the page called the server's API: ${apiRequests.join(", ")}`);
-  if (consoleErrors.length > 0) await fail(`console errors or warnings: ${consoleErrors.join(" | ")}`);
-  if (badResponses.length > 0) await fail(`failed responses: ${badResponses.join(", ")}`);
+  await finish(guards);
 
   process.stdout.write(
     `${JSON.stringify({
@@ -294,10 +206,10 @@ async function run() {
       permalink: { restored: restoredVerdict, l_knee: restoredActuators.l_knee, r_knee: restoredActuators.r_knee },
       offlineAfterLoad: true,
       screenshot: screenshotPath,
-      foreignRequests,
-      consoleErrors,
+      foreignRequests: guards.foreignRequests,
+      consoleErrors: guards.consoleErrors,
     })}\n`,
   );
 }
 
-run().catch((error) => fail(error instanceof Error ? error.message.split("\n")[0] : String(error)));
+main(run);

@@ -26,38 +26,9 @@
 // error, a missing drawing, or a wait longer than 15 s.
 import { mkdir, readFile } from "node:fs/promises";
 import path from "node:path";
-import { chromium } from "playwright-core";
+import { WAIT_MS, fail, finish, launch, main, start } from "./harness.mjs";
 
-const WAIT_MS = 15_000;
-const TOTAL_MS = 150_000;
-
-const [baseUrlArg, screenshotPath] = process.argv.slice(2);
-if (baseUrlArg === undefined || screenshotPath === undefined) {
-  process.stderr.write("usage: node tests/browser/gait-page.mjs <baseUrl> <screenshotPath>\n");
-  process.exit(2);
-}
-const baseUrl = new URL(baseUrlArg.endsWith("/") ? baseUrlArg : `${baseUrlArg}/`);
-
-let browser;
-
-async function fail(reason) {
-  process.stderr.write(`gait-page: FAIL: ${reason}\n`);
-  try {
-    await browser?.close();
-  } catch {
-    // Closing is best effort once the test has failed.
-  }
-  process.exit(1);
-}
-
-const deadline = setTimeout(() => void fail(`the run took longer than ${TOTAL_MS / 1000} s`), TOTAL_MS);
-
-/** The host a request goes to; `null` for URLs that are not network requests. */
-function hostOf(url) {
-  if (url.startsWith("data:")) return null;
-  if (url.startsWith("blob:")) return new URL(url.slice(5)).host;
-  return new URL(url).host;
-}
+const { baseUrl, screenshotPath } = start("gait-page", 150_000);
 
 /** Every input of the form, by JSON pointer (and plan): what a permalink must restore. */
 function formState(page) {
@@ -90,52 +61,7 @@ async function plansOf(page) {
 }
 
 async function run() {
-  browser = await chromium.launch({
-    executablePath: "/usr/bin/chromium",
-    args: [
-      "--headless",
-      "--no-sandbox",
-      "--disable-gpu",
-      "--disable-quic",
-      "--no-first-run",
-      "--disable-background-networking",
-      "--disable-component-update",
-      "--disable-sync",
-    ],
-    timeout: WAIT_MS,
-  });
-  const context = await browser.newContext({ viewport: { width: 1600, height: 1000 }, acceptDownloads: true });
-
-  const foreignRequests = [];
-  const apiRequests = [];
-  const consoleErrors = [];
-  const badResponses = [];
-  const seenMessages = new WeakSet();
-  const onConsole = (message) => {
-    if (seenMessages.has(message)) return;
-    seenMessages.add(message);
-    if (message.type() === "error" || message.type() === "warning") {
-      consoleErrors.push(`${message.type()}: ${message.text()}`);
-    }
-  };
-  const watch = (page) => {
-    page.setDefaultTimeout(WAIT_MS);
-    page.on("console", onConsole);
-    page.on("worker", (worker) => worker.on("console", onConsole));
-    page.on("pageerror", (error) => consoleErrors.push(`pageerror: ${error.message}`));
-  };
-  context.on("request", (request) => {
-    const host = hostOf(request.url());
-    if (host !== null && host !== baseUrl.host) foreignRequests.push(request.url());
-    const { pathname } = new URL(request.url());
-    if (host === baseUrl.host && (pathname.startsWith("/v1/") || pathname === "/healthz")) apiRequests.push(request.url());
-  });
-  context.on("response", (response) => {
-    if (response.status() >= 400) badResponses.push(`${response.status()} ${response.url()}`);
-  });
-
-  const page = await context.newPage();
-  watch(page);
+  const { context, page, watch, guards } = await launch(baseUrl, { acceptDownloads: true });
   await page.goto(new URL("#/gait", baseUrl).href, { waitUntil: "load", timeout: WAIT_MS });
   await page.waitForSelector("#page-gait:not([hidden])", { state: "attached" });
   await page.waitForSelector('button[data-preset="seed-001"]');
@@ -351,13 +277,7 @@ async function run() {
   if (!/20,3\d\d samples/.test(bigSamples ?? "")) await fail(`the 100-step walk shows "${bigSamples}"`);
   plansTwo = await plansOf(second);
 
-  await browser.close();
-  clearTimeout(deadline);
-
-  if (foreignRequests.length > 0) await fail(`requests to other hosts: ${foreignRequests.join(", ")}`);
-  if (apiRequests.length > 0) await fail(`the page called the server's API: ${apiRequests.join(", ")}`);
-  if (consoleErrors.length > 0) await fail(`console errors or warnings: ${consoleErrors.join(" | ")}`);
-  if (badResponses.length > 0) await fail(`failed responses: ${badResponses.join(", ")}`);
+  await finish(guards);
 
   process.stdout.write(
     `${JSON.stringify({
@@ -375,10 +295,10 @@ async function run() {
       bigPlan: { samples: bigSamples, plans: 2, ms: bigMs },
       offlineWhilePlanning: true,
       screenshot: screenshotPath,
-      foreignRequests,
-      consoleErrors,
+      foreignRequests: guards.foreignRequests,
+      consoleErrors: guards.consoleErrors,
     })}\n`,
   );
 }
 
-run().catch((error) => fail(error instanceof Error ? error.message.split("\n")[0] : String(error)));
+main(run);

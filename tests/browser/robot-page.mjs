@@ -16,39 +16,10 @@
 import { mkdir, readFile } from "node:fs/promises";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
-import { chromium } from "playwright-core";
+import { WAIT_MS, fail, finish, launch, main, start } from "./harness.mjs";
 
-const WAIT_MS = 15_000;
-const TOTAL_MS = 120_000;
-
-const [baseUrlArg, screenshotPath] = process.argv.slice(2);
-if (baseUrlArg === undefined || screenshotPath === undefined) {
-  process.stderr.write("usage: node tests/browser/robot-page.mjs <baseUrl> <screenshotPath>\n");
-  process.exit(2);
-}
-const baseUrl = new URL(baseUrlArg.endsWith("/") ? baseUrlArg : `${baseUrlArg}/`);
+const { baseUrl, screenshotPath } = start("robot-page", 120_000);
 const here = path.dirname(fileURLToPath(import.meta.url));
-
-let browser;
-
-async function fail(reason) {
-  process.stderr.write(`robot-page: FAIL: ${reason}\n`);
-  try {
-    await browser?.close();
-  } catch {
-    // Closing is best effort once the test has failed.
-  }
-  process.exit(1);
-}
-
-const deadline = setTimeout(() => void fail(`the run took longer than ${TOTAL_MS / 1000} s`), TOTAL_MS);
-
-/** The host a request goes to; `null` for URLs that are not network requests. */
-function hostOf(url) {
-  if (url.startsWith("data:")) return null;
-  if (url.startsWith("blob:")) return new URL(url.slice(5)).host;
-  return new URL(url).host;
-}
 
 /** Every `d` and `points` attribute inside a view: the figure as drawn. */
 function figureOf(page, selector) {
@@ -60,49 +31,7 @@ function figureOf(page, selector) {
 }
 
 async function run() {
-  browser = await chromium.launch({
-    executablePath: "/usr/bin/chromium",
-    args: [
-      "--headless",
-      "--no-sandbox",
-      "--disable-gpu",
-      "--disable-quic",
-      "--no-first-run",
-      "--disable-background-networking",
-      "--disable-component-update",
-      "--disable-sync",
-    ],
-    timeout: WAIT_MS,
-  });
-  const context = await browser.newContext({ viewport: { width: 1600, height: 1000 } });
-  const page = await context.newPage();
-  page.setDefaultTimeout(WAIT_MS);
-
-  const foreignRequests = [];
-  const apiRequests = [];
-  const consoleErrors = [];
-  const badResponses = [];
-  const seenMessages = new WeakSet();
-  const onConsole = (message) => {
-    if (seenMessages.has(message)) return;
-    seenMessages.add(message);
-    if (message.type() === "error" || message.type() === "warning") {
-      consoleErrors.push(`${message.type()}: ${message.text()}`);
-    }
-  };
-  page.on("console", onConsole);
-  page.on("worker", (worker) => worker.on("console", onConsole));
-  page.on("pageerror", (error) => consoleErrors.push(`pageerror: ${error.message}`));
-  context.on("request", (request) => {
-    const host = hostOf(request.url());
-    if (host !== null && host !== baseUrl.host) foreignRequests.push(request.url());
-    const { pathname } = new URL(request.url());
-    if (host === baseUrl.host && (pathname.startsWith("/v1/") || pathname === "/healthz")) apiRequests.push(request.url());
-  });
-  context.on("response", (response) => {
-    if (response.status() >= 400) badResponses.push(`${response.status()} ${response.url()}`);
-  });
-
+  const { context, page, guards } = await launch(baseUrl);
   await page.goto(baseUrl.href, { waitUntil: "load", timeout: WAIT_MS });
   await page.waitForSelector('#robot-select option[value="forrest"]', { state: "attached" });
   await page.selectOption("#robot-select", "forrest");
@@ -163,13 +92,7 @@ async function run() {
   await page.waitForFunction((before) => document.querySelector("#com-readout")?.textContent !== before, comAfter);
   const comUrdf = await page.textContent("#com-readout");
 
-  await browser.close();
-  clearTimeout(deadline);
-
-  if (foreignRequests.length > 0) await fail(`requests to other hosts: ${foreignRequests.join(", ")}`);
-  if (apiRequests.length > 0) await fail(`the page called the server's API: ${apiRequests.join(", ")}`);
-  if (consoleErrors.length > 0) await fail(`console errors or warnings: ${consoleErrors.join(" | ")}`);
-  if (badResponses.length > 0) await fail(`failed responses: ${badResponses.join(", ")}`);
+  await finish(guards);
   if (comAfter === comBefore) await fail("the CoM readout did not change");
 
   process.stdout.write(
@@ -180,10 +103,10 @@ async function run() {
       offlineAfterLoad: true,
       urdfImport: { com: comUrdf, warnings: importWarnings },
       screenshot: screenshotPath,
-      foreignRequests,
-      consoleErrors,
+      foreignRequests: guards.foreignRequests,
+      consoleErrors: guards.consoleErrors,
     })}\n`,
   );
 }
 
-run().catch((error) => fail(error instanceof Error ? error.message.split("\n")[0] : String(error)));
+main(run);
