@@ -599,7 +599,7 @@ pub fn parallelogram_forward(req: ParallelogramForwardRequest) -> Result<Paralle
 }
 
 /// The actuators to size a gait's loads against.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ParallelogramActuatorsIn {
@@ -621,10 +621,6 @@ pub struct ParallelogramActuatorsIn {
 
 /// The default supply of the paper's checks (V).
 const PAPER_SUPPLY_V: f64 = 6.0;
-
-fn gait_defaults() -> GaitParams {
-    GaitParams::preset()
-}
 
 /// A static gait (Fig. 10): every field has the preset gait's default.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -895,7 +891,7 @@ pub(crate) fn size_series(
 /// Generates a static gait and sizes its actuators.
 pub fn parallelogram_gait(req: ParallelogramGaitRequest) -> Result<ParallelogramGaitResponse, Problem> {
     let model = resolve_model(&req.model)?;
-    let d = gait_defaults();
+    let d = GaitParams::preset();
     let params = GaitParams {
         step_length: req.step_length_m.unwrap_or(d.step_length),
         step_height: req.step_height_m.unwrap_or(d.step_height),
@@ -933,12 +929,7 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest) -> Result<Parallelogram
         peak("v_l", &quasi.v_l_n, &stat.v_l_n, "N"),
         peak("v_p", &quasi.v_p_n, &stat.v_p_n, "N"),
     ];
-    let acts = req.actuators.clone().unwrap_or(ParallelogramActuatorsIn {
-        ankle: None,
-        linear: None,
-        safety_factor: None,
-        supply_v: None,
-    });
+    let acts = req.actuators.clone().unwrap_or_default();
     let ankle = acts.ankle.clone().unwrap_or_else(|| ActuatorRef::Id("hitec_hs645mg".into()));
     let linear = acts.linear.clone().unwrap_or_else(|| ActuatorRef::Id("actuonix_l12_100_50".into()));
     let [s0, s1] = model.params().stroke_range;

@@ -280,6 +280,18 @@ pub(crate) fn finite(x: f64, quantity: Quantity) -> Result<f64, ParallelogramErr
     if x.is_finite() { Ok(x) } else { Err(ParallelogramError::NonFinite { quantity }) }
 }
 
+/// `Ok(x)` if `x` is finite and `ok(x)`, else the error naming `quantity`
+/// with `range` (what is allowed).
+pub(crate) fn checked(
+    x: f64,
+    quantity: Quantity,
+    range: [f64; 2],
+    ok: impl Fn(f64) -> bool,
+) -> Result<f64, ParallelogramError> {
+    finite(x, quantity)?;
+    if ok(x) { Ok(x) } else { Err(ParallelogramError::OutOfRange { quantity, value: x, range }) }
+}
+
 /// `Ok(x)` if `x` is within `range` (closed), else
 /// [`ParallelogramError::Limit`].
 pub(crate) fn within(x: f64, range: [f64; 2], quantity: Quantity) -> Result<f64, ParallelogramError> {

@@ -63,7 +63,7 @@
 //!
 //! Units: metres, radians, seconds; the slope > 0 uphill (the paper's −φ).
 
-use super::error::{ParallelogramError, Quantity, check_slope, finite};
+use super::error::{ParallelogramError, Quantity, check_slope, checked, finite};
 use super::forward::{Coordinates, FramePoints, Joint, SagittalPoint};
 use super::loads::{Contact, Loads, loads};
 use super::model::{PRESET_BASE_HEIGHT_M, ParallelogramModel};
@@ -132,45 +132,22 @@ impl GaitParams {
     }
 
     fn check(&self) -> Result<(), ParallelogramError> {
-        let positive = |x: f64, quantity: Quantity| {
-            finite(x, quantity)?;
-            if x > 0.0 {
-                Ok(())
-            } else {
-                Err(ParallelogramError::OutOfRange { quantity, value: x, range: [0.0, f64::MAX] })
-            }
-        };
-        positive(self.step_length, Quantity::StepLength)?;
-        positive(self.step_height, Quantity::StepHeight)?;
+        let above_zero = [0.0, f64::MAX];
+        checked(self.step_length, Quantity::StepLength, above_zero, |x| x > 0.0)?;
+        checked(self.step_height, Quantity::StepHeight, above_zero, |x| x > 0.0)?;
         finite(self.base_height, Quantity::BaseHeight)?;
         check_slope(self.slope)?;
-        if !(1..=MAX_GAIT_STEPS).contains(&self.steps) {
-            return Err(ParallelogramError::OutOfRange {
-                quantity: Quantity::Steps,
-                value: self.steps as f64,
-                range: [1.0, MAX_GAIT_STEPS as f64],
-            });
-        }
+        let steps = [1.0, MAX_GAIT_STEPS as f64];
+        checked(self.steps as f64, Quantity::Steps, steps, |n| n >= steps[0] && n <= steps[1])?;
         for (i, &d) in self.phase_durations.iter().enumerate() {
-            finite(d, Quantity::PhaseDuration)?;
-            let ok = if i == 0 || i == 5 { d >= 0.0 } else { d > 0.0 };
-            if !ok {
-                return Err(ParallelogramError::OutOfRange {
-                    quantity: Quantity::PhaseDuration,
-                    value: d,
-                    range: [0.0, f64::MAX],
-                });
-            }
+            // Phases 1 and 6 may be skipped; the foot's moves take time.
+            checked(d, Quantity::PhaseDuration, above_zero, |d| if i == 0 || i == 5 { d >= 0.0 } else { d > 0.0 })?;
         }
-        positive(self.dt, Quantity::Dt)?;
-        let samples = self.step_duration() * self.steps as f64 / self.dt;
-        if samples.is_nan() || samples >= MAX_GAIT_SAMPLES as f64 {
-            return Err(ParallelogramError::OutOfRange {
-                quantity: Quantity::Dt,
-                value: self.dt,
-                range: [self.step_duration() * self.steps as f64 / (MAX_GAIT_SAMPLES - 1) as f64, f64::MAX],
-            });
-        }
+        checked(self.dt, Quantity::Dt, above_zero, |x| x > 0.0)?;
+        let total = self.step_duration() * self.steps as f64;
+        let dt_range = [total / (MAX_GAIT_SAMPLES - 1) as f64, f64::MAX];
+        // total and dt are finite and > 0: the ratio is a number or +∞.
+        checked(self.dt, Quantity::Dt, dt_range, |dt| total / dt < MAX_GAIT_SAMPLES as f64)?;
         Ok(())
     }
 }

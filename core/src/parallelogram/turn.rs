@@ -179,7 +179,7 @@
 //! m g sin(slope)·|r0| dominates (8°: up to 40.0 N·mm with r0 = (12.5,
 //! 30) mm), and it rests on the lateral reading r0_y = track/2 above.
 
-use super::error::{ParallelogramError, ParameterProblem, Quantity, check_slope, finite};
+use super::error::{ParallelogramError, ParameterProblem, Quantity, check_slope, checked};
 use super::forward::{Joint, Part, Pose};
 use super::model::{PRESET_BASE_HEIGHT_M, ParallelogramModel};
 use super::slope::{Configuration, ConfigurationInput, Method, configuration};
@@ -409,13 +409,6 @@ impl Default for TurnParams {
     fn default() -> TurnParams {
         TurnParams::paper()
     }
-}
-
-/// `Ok(x)` if `x` is finite and `ok(x)`, else the error naming `quantity`
-/// with `range`.
-fn checked(x: f64, quantity: Quantity, range: [f64; 2], ok: impl Fn(f64) -> bool) -> Result<f64, ParallelogramError> {
-    finite(x, quantity)?;
-    if ok(x) { Ok(x) } else { Err(ParallelogramError::OutOfRange { quantity, value: x, range }) }
 }
 
 /// The yaw inertia about the pad axis and the CoG's offset from it, from
