@@ -686,13 +686,7 @@ fn clarabel(
         .map_err(|e| ContactError::Setup(e.to_string()))?;
     solver.solve();
     let sol = &solver.solution;
-    let report = SolverReport {
-        status: format!("{:?}", sol.status),
-        iterations: sol.iterations,
-        objective: sol.obj_val,
-        primal_residual: sol.r_prim,
-        dual_residual: sol.r_dual,
-    };
+    let report = SolverReport::of(sol);
     Ok((sol.x.clone(), sol.status, report))
 }
 

@@ -74,7 +74,7 @@
 use super::cart_table::{CartState, CartTable, CartTableError, CartTrajectory, check_plan};
 use crate::stability::polygon::{GEOMETRY_TOLERANCE, is_strictly_convex_ccw, signed_area};
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{DefaultSettings, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
+use clarabel::solver::{DefaultSettings, DefaultSolution, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
 use nalgebra::{Point2, Vector2, Vector3};
 use std::fmt;
 
@@ -152,6 +152,19 @@ pub struct SolverReport {
     pub primal_residual: f64,
     /// Dual residual, as Clarabel scales it.
     pub dual_residual: f64,
+}
+
+impl SolverReport {
+    /// What a finished Clarabel solve says about itself.
+    pub(crate) fn of(solution: &DefaultSolution<f64>) -> SolverReport {
+        SolverReport {
+            status: format!("{:?}", solution.status),
+            iterations: solution.iterations,
+            objective: solution.obj_val,
+            primal_residual: solution.r_prim,
+            dual_residual: solution.r_dual,
+        }
+    }
 }
 
 /// A solved plan: the CoM trajectory and how the solve went.
@@ -565,13 +578,7 @@ pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
         .map_err(|e| ZmpQpError::Setup(e.to_string()))?;
     solver.solve();
     let sol = &solver.solution;
-    let report = SolverReport {
-        status: format!("{:?}", sol.status),
-        iterations: sol.iterations,
-        objective: sol.obj_val,
-        primal_residual: sol.r_prim,
-        dual_residual: sol.r_dual,
-    };
+    let report = SolverReport::of(sol);
     match sol.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {}
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
