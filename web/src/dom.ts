@@ -1,5 +1,5 @@
 // Small DOM helpers shared by the pages: element lookup, element creation,
-// saving a file and copying text. No numbers and no units here.
+// saving a file, copying text and a legend swatch. No numbers and no units here.
 
 export function byId<T extends HTMLElement>(id: string): T {
   const node = document.getElementById(id);
@@ -47,4 +47,19 @@ export async function copyText(text: string): Promise<boolean> {
 /** A file-name part made of safe characters only. */
 export function fileSafe(name: string): string {
   return name.replace(/[^A-Za-z0-9_.-]+/g, "_");
+}
+
+/** A short line in a curve's colour and dash, for a plot legend. */
+export function lineSwatch(color: string, dash: readonly number[]): SVGSVGElement {
+  const svg = document.createElementNS("http://www.w3.org/2000/svg", "svg");
+  svg.setAttribute("viewBox", "0 0 18 8");
+  svg.setAttribute("class", "pv-swatch");
+  svg.setAttribute("aria-hidden", "true");
+  const line = document.createElementNS("http://www.w3.org/2000/svg", "path");
+  line.setAttribute("d", "M1 4H17");
+  line.setAttribute("stroke", color);
+  line.setAttribute("stroke-width", "2.2");
+  line.setAttribute("stroke-dasharray", dash.map((d) => d * 0.6).join(" "));
+  svg.append(line);
+  return svg;
 }

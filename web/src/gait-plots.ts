@@ -13,7 +13,7 @@
 // redraws that plot only, at the shared zoom.
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
-import { html } from "./dom";
+import { html, lineSwatch } from "./dom";
 import { fixed, jointScale } from "./format";
 import { PLAN_DASH, type Quantity, QUANTITIES, SUPPORT_FILL, type ShownPlan, scaled } from "./gait-plan";
 import type { SideName } from "./schema";
@@ -502,19 +502,4 @@ export class TimePlots {
     }
     this.placeMarkers();
   }
-}
-
-/** A short line in a curve's colour and a plan's dash. */
-function lineSwatch(color: string, dash: readonly number[]): SVGSVGElement {
-  const svg = document.createElementNS("http://www.w3.org/2000/svg", "svg");
-  svg.setAttribute("viewBox", "0 0 18 8");
-  svg.setAttribute("class", "pv-swatch");
-  svg.setAttribute("aria-hidden", "true");
-  const line = document.createElementNS("http://www.w3.org/2000/svg", "path");
-  line.setAttribute("d", "M1 4H17");
-  line.setAttribute("stroke", color);
-  line.setAttribute("stroke-width", "2.2");
-  line.setAttribute("stroke-dasharray", dash.map((d) => d * 0.6).join(" "));
-  svg.append(line);
-  return svg;
 }

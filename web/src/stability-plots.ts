@@ -12,7 +12,7 @@
 // core.
 import uPlot from "uplot";
 import "uplot/dist/uPlot.min.css";
-import { html } from "./dom";
+import { html, lineSwatch } from "./dom";
 import { fixed } from "./format";
 
 export interface PlotSeries {
@@ -239,7 +239,7 @@ export class SeriesPlot {
     for (const s of series) {
       const text = document.createTextNode("—");
       this.cells.push({ text, column: s.values });
-      groups.push(html("span", { className: "pv", title: s.label }, swatch(s.color, s.dash ?? []), html("span", { className: "pv-label", text: s.label }), html("span", { className: "pv-value" }, text)));
+      groups.push(html("span", { className: "pv", title: s.label }, lineSwatch(s.color, s.dash ?? []), html("span", { className: "pv-label", text: s.label }), html("span", { className: "pv-value" }, text)));
     }
     this.values.replaceChildren(...groups);
   }
@@ -279,19 +279,4 @@ export class SeriesPlot {
     if (this.u !== undefined && width > 0 && Math.abs(this.u.width - width) > 1) this.u.setSize({ width, height: this.height });
     this.placeMarker();
   }
-}
-
-/** A short line in a curve's colour and dash. */
-function swatch(color: string, dash: readonly number[]): SVGSVGElement {
-  const svg = document.createElementNS("http://www.w3.org/2000/svg", "svg");
-  svg.setAttribute("viewBox", "0 0 18 8");
-  svg.setAttribute("class", "pv-swatch");
-  svg.setAttribute("aria-hidden", "true");
-  const line = document.createElementNS("http://www.w3.org/2000/svg", "path");
-  line.setAttribute("d", "M1 4H17");
-  line.setAttribute("stroke", color);
-  line.setAttribute("stroke-width", "2.2");
-  line.setAttribute("stroke-dasharray", dash.map((d) => d * 0.6).join(" "));
-  svg.append(line);
-  return svg;
 }
