@@ -15,6 +15,7 @@ import { FkLegs } from "./gait-fk";
 import { GaitForm, type PlanRole } from "./gait-form";
 import { PLAN_DASH, phaseAt, QUANTITIES, type ShownPlan, type Soles } from "./gait-plan";
 import { PlanePlot } from "./gait-plane";
+import { Playback } from "./playback";
 import { TimePlots } from "./gait-plots";
 import { compareRequest, decodeInput, encodeInput, type GaitInput, PRESETS, stateParam } from "./gait-state";
 import { generatorLabel, generatorSpec } from "./generators";
@@ -90,14 +91,23 @@ export class GaitPage {
   private plansComputed = 0;
   private imported = 0;
 
-  // Animation: the frame shown, and while playing, where and when playback started.
+  // Animation: the frame shown.
   private frame = 0;
   private hover: number | null = null;
-  private playing: { k0: number; t0: number } | null = null;
 
   private readonly slider = byId<HTMLInputElement>("gait-time");
   private readonly playButton = byId<HTMLButtonElement>("gait-play");
   private readonly speed = byId<HTMLSelectElement>("gait-speed");
+  private readonly playback = new Playback(this.playButton, {
+    frame: () => this.frame,
+    last: () => (this.plans[0]?.gait.plan.samples ?? 0) - 1,
+    dt: () => this.dt(),
+    speed: () => Number(this.speed.value),
+    show: (k) => {
+      this.frame = k;
+      this.drawFrame();
+    },
+  });
 
   constructor(
     private readonly core: CoreClient,
@@ -138,11 +148,11 @@ export class GaitPage {
     this.section.addEventListener("keydown", (event) => {
       if (event.key === "Enter" && event.target instanceof HTMLInputElement && event.target.type === "number") this.schedule();
     });
-    this.playButton.addEventListener("click", () => (this.playing === null ? this.play() : this.pause()));
+    this.playButton.addEventListener("click", () => this.playback.toggle());
     this.speed.addEventListener("change", () => {
-      if (this.playing !== null) this.play();
+      if (this.playback.active) this.playback.play();
     });
-    this.slider.addEventListener("input", () => this.setFrame(Number(this.slider.value), this.playing !== null));
+    this.slider.addEventListener("input", () => this.setFrame(Number(this.slider.value), this.playback.active));
     byId("gait-copy-link").addEventListener("click", () => void this.copyLink());
   }
 
@@ -201,7 +211,7 @@ export class GaitPage {
 
   /** The router hides the page: the animation stops. */
   hide(): void {
-    if (this.playing !== null) this.pause();
+    this.playback.pause();
   }
 
   /** An input changed: re-plan soon if auto is on (or now, for a preset). */
@@ -335,7 +345,7 @@ export class GaitPage {
     this.slider.max = String(Math.max(last, 0));
     this.slider.disabled = last <= 0;
     this.playButton.disabled = last <= 0;
-    this.setFrame(Math.min(this.frame, last), this.playing !== null);
+    this.setFrame(Math.min(this.frame, last), this.playback.active);
     this.renderReadouts(plans);
     this.renderDiagnostics(plans);
     this.renderExports(plans);
@@ -353,7 +363,7 @@ export class GaitPage {
     if (main === undefined) return;
     const last = main.gait.plan.samples - 1;
     this.frame = Math.max(0, Math.min(Math.round(k), last));
-    if (keepPlaying && this.playing !== null) this.playing = { k0: this.frame, t0: performance.now() };
+    if (keepPlaying) this.playback.restart();
     this.drawFrame();
   }
 
@@ -374,44 +384,6 @@ export class GaitPage {
       if (phase.step != null) what += `, step ${phase.step + 1} of ${main.gait.plan.footsteps.length} (${main.gait.plan.footsteps[phase.step]?.side ?? ""} foot swings)`;
     }
     byId("gait-time-readout").textContent = `t = ${fixed(t, 3)} s of ${fixed(end, 3)} s · ${what}`;
-  }
-
-  private play(): void {
-    const main = this.plans[0];
-    if (main === undefined) return;
-    if (this.frame >= main.gait.plan.samples - 1) this.frame = 0;
-    const first = this.playing === null;
-    this.playing = { k0: this.frame, t0: performance.now() };
-    this.playButton.textContent = "Pause";
-    this.playButton.setAttribute("aria-pressed", "true");
-    if (first) requestAnimationFrame((now) => this.tick(now));
-  }
-
-  private pause(): void {
-    this.playing = null;
-    this.playButton.textContent = "Play";
-    this.playButton.setAttribute("aria-pressed", "false");
-  }
-
-  private tick(now: number): void {
-    const playing = this.playing;
-    const main = this.plans[0];
-    if (playing === null || main === undefined) return;
-    const last = main.gait.plan.samples - 1;
-    // The frame is the start frame plus whole samples of elapsed (scaled) time: never accumulated.
-    const elapsed = (Math.max(now - playing.t0, 0) / 1000) * Number(this.speed.value);
-    const k = playing.k0 + Math.floor(elapsed / this.dt());
-    if (k >= last) {
-      this.frame = last;
-      this.drawFrame();
-      this.pause();
-      return;
-    }
-    if (k !== this.frame) {
-      this.frame = k;
-      this.drawFrame();
-    }
-    requestAnimationFrame((next) => this.tick(next));
   }
 
   // Readouts, diagnostics, exports

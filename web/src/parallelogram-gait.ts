@@ -14,6 +14,7 @@ import { type InputUnit, INPUT_UNITS, fixed, mm, radToDeg, sig4, small } from ".
 import { getPointer, numberField, readNumber, setPointer } from "./gait-form";
 import { type Window, drawParallelogram, fitWindow, toGravity } from "./parallelogram-figure";
 import { effortDisplay, peakRating, renderSizing, sizingHead } from "./parallelogram-sizing";
+import { Playback } from "./playback";
 import { GAIT_DEFAULTS, PAPER, PAPER_SOURCE, PHASE_LEGEND } from "./parallelogram-state";
 import type { ActuatorSpec, ParallelogramGaitRequest, ParallelogramGaitResponse, ParallelogramPreset } from "./schema";
 import { type PlotDecor, type PlotSeries, SeriesPlot } from "./stability-plots";
@@ -72,6 +73,16 @@ export class GaitSection {
   private readonly time = byId<HTMLInputElement>("pg-time");
   private readonly playButton = byId<HTMLButtonElement>("pg-play");
   private readonly speed = byId<HTMLSelectElement>("pg-speed");
+  private readonly playback = new Playback(this.playButton, {
+    frame: () => this.frame,
+    last: () => (this.run?.response.t_s.length ?? 0) - 1,
+    dt: () => {
+      const t = this.run?.response.t_s ?? [];
+      return t.length > 1 ? (t[1] ?? 0) - (t[0] ?? 0) : GAIT_DEFAULTS.dt_s;
+    },
+    speed: () => Number(this.speed.value),
+    show: (k) => this.setFrame(k),
+  });
   private readonly plots: SeriesPlot[] = [];
   private readonly plotById = new Map<string, SeriesPlot>();
   private preset: ParallelogramPreset | undefined;
@@ -82,7 +93,6 @@ export class GaitSection {
   private shown = false;
   private window: Window | undefined;
   private frame = 0;
-  private playing: { k0: number; t0: number } | null = null;
   /** The last gait run. */
   run: GaitRun | undefined;
 
@@ -122,9 +132,9 @@ export class GaitSection {
     }
     byId("pg-gait-run").addEventListener("click", () => this.schedule());
     byId("pg-gait-auto").addEventListener("change", () => this.changed());
-    this.playButton.addEventListener("click", () => (this.playing === null ? this.play() : this.pause()));
+    this.playButton.addEventListener("click", () => this.playback.toggle());
     this.time.addEventListener("input", () => {
-      this.pause();
+      this.playback.pause();
       this.setFrame(Number(this.time.value));
     });
     byId<HTMLTableElement>("pg-sizing-table").tHead?.replaceChildren(sizingHead());
@@ -302,7 +312,7 @@ export class GaitSection {
 
   private render(run: GaitRun): void {
     const r = run.response;
-    this.pause();
+    this.playback.pause();
     this.renderSummary(run);
     renderSizing(byId<HTMLTableElement>("pg-sizing-table").tBodies[0] as HTMLTableSectionElement, r.sizing, ACTUATOR_LABELS);
     byId("pg-gait-warnings").replaceChildren(...(r.warnings.length === 0 ? [html("li", { className: "muted", text: "no warnings" })] : r.warnings.map((w) => html("li", { title: w.code }, w.message))));
@@ -499,7 +509,7 @@ export class GaitSection {
   }
 
   private pickFrame(k: number): void {
-    this.pause();
+    this.playback.pause();
     this.setFrame(k);
   }
 
@@ -543,43 +553,6 @@ export class GaitSection {
     );
     const q = r.coordinates;
     byId("pg-frame-values").textContent = `α ${fixed(radToDeg(q.alpha[k] ?? 0), 2)}° · β ${fixed(radToDeg(q.beta[k] ?? 0), 2)}° · v_L ${mm(q.v_l[k] ?? 0, 2)} mm · v_P ${mm(q.v_p[k] ?? 0, 2)} mm · margin ${mm(r.margin_m[k] ?? 0, 2)} mm`;
-  }
-
-  private play(): void {
-    const run = this.run;
-    if (run === undefined) return;
-    const last = run.response.t_s.length - 1;
-    if (this.frame >= last) this.frame = 0;
-    const first = this.playing === null;
-    this.playing = { k0: this.frame, t0: performance.now() };
-    this.playButton.textContent = "Pause";
-    this.playButton.setAttribute("aria-pressed", "true");
-    if (first) requestAnimationFrame((now) => this.tick(now));
-  }
-
-  private pause(): void {
-    this.playing = null;
-    this.playButton.textContent = "Play";
-    this.playButton.setAttribute("aria-pressed", "false");
-  }
-
-  private tick(now: number): void {
-    const playing = this.playing;
-    const run = this.run;
-    if (playing === null || run === undefined) return;
-    const t = run.response.t_s;
-    const last = t.length - 1;
-    const dt = last > 0 ? (t[1] ?? 0) - (t[0] ?? 0) : GAIT_DEFAULTS.dt_s;
-    // The frame is the start frame plus whole samples of elapsed (scaled) time: never accumulated.
-    const elapsed = (Math.max(now - playing.t0, 0) / 1000) * Number(this.speed.value);
-    const k = playing.k0 + Math.floor(elapsed / dt);
-    if (k >= last) {
-      this.setFrame(last);
-      this.pause();
-      return;
-    }
-    if (k !== this.frame) this.setFrame(k);
-    requestAnimationFrame((next) => this.tick(next));
   }
 }
 
