@@ -90,6 +90,8 @@ case "$cmd" in
     build_assets
     ensure_chromium
     ensure_npm tests/browser
+    # The hardening suite runs the release binary as its own process.
+    build_server
     log "checking formatting and lints"
     cargo fmt --all -- --check
     cargo clippy --workspace --all-targets --quiet -- -D warnings

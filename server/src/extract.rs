@@ -7,6 +7,7 @@ use axum::extract::{FromRequest, Request};
 use axum::http::{StatusCode, header};
 use axum::response::Response;
 use gaitlab_core::api::{Problem, ProblemKind};
+use std::time::Duration;
 
 /// A request body that declared itself as JSON, as raw bytes; parsing is
 /// left to `gaitlab_core::api::parse` so that the server and the WASM
@@ -39,7 +40,34 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
 
     async fn from_request(req: Request, state: &S) -> Result<Self, Response> {
         JsonBody::check(req.headers())?;
-        Bytes::from_request(req, state).await.map(JsonBody).map_err(|rejection| {
+        RawBody::from_request(req, state).await.map(|b| JsonBody(b.0))
+    }
+}
+
+/// How long a request's body may take to arrive (set by the app as a
+/// request extension from `Config::body_timeout`).
+#[derive(Debug, Clone, Copy)]
+pub struct BodyTimeout(pub Duration);
+
+/// A request body of any media type, read within the body limit and the
+/// body timeout; every rejection is a problem.
+pub struct RawBody(pub Bytes);
+
+impl<S: Send + Sync> FromRequest<S> for RawBody {
+    type Rejection = Response;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Response> {
+        let limit = req.extensions().get::<BodyTimeout>().map_or(Duration::from_secs(10), |t| t.0);
+        let read = match tokio::time::timeout(limit, Bytes::from_request(req, state)).await {
+            Ok(read) => read,
+            Err(_) => {
+                return Err(problem_response(Problem::new(
+                    ProblemKind::RequestTimeout,
+                    format!("the request body did not arrive within {} s", limit.as_secs_f64()),
+                )));
+            }
+        };
+        read.map(RawBody).map_err(|rejection| {
             let problem = if rejection.status() == StatusCode::PAYLOAD_TOO_LARGE {
                 Problem::field(
                     ProblemKind::PayloadTooLarge,
@@ -47,11 +75,7 @@ impl<S: Send + Sync> FromRequest<S> for JsonBody {
                     "the request body is larger than the server's limit (see the API description)",
                 )
             } else {
-                Problem::field(
-                    ProblemKind::MalformedJson,
-                    "",
-                    format!("the request body could not be read: {rejection}"),
-                )
+                Problem::new(ProblemKind::BadRequest, format!("the request body could not be read: {rejection}"))
             };
             problem_response(problem)
         })

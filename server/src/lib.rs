@@ -9,14 +9,19 @@
 //! axum ever reaches a client.
 
 mod extract;
+mod guard;
 mod routes;
+mod serve;
 mod solver;
 mod spec;
 
+pub use guard::{MAX_HEADER_BYTES, MAX_HEADERS, MAX_URI_BYTES};
+pub use serve::serve;
 pub use spec::openapi;
 
 use axum::Router;
 use axum::http::StatusCode;
+use axum::middleware::from_fn;
 use axum::response::{IntoResponse, Response};
 use gaitlab_core::api::{Problem, ProblemKind, Reply};
 use std::path::PathBuf;
@@ -25,6 +30,8 @@ use tower_http::catch_panic::CatchPanicLayer;
 use tower_http::services::ServeDir;
 use tower_http::trace::TraceLayer;
 use utoipa_swagger_ui::SwaggerUi;
+
+pub use solver::Solver;
 
 /// Server settings; see `gaitlab-server --help` for the flags and
 /// environment variables that set them.
@@ -38,6 +45,19 @@ pub struct Config {
     pub solve_timeout: Duration,
     /// Directory of the built calculator page, served at `/` (none: API only).
     pub web_dir: Option<PathBuf>,
+    /// Longest wait for a request's headers, an idle keep-alive connection
+    /// waiting for its next request included; the connection is then closed.
+    pub idle_timeout: Duration,
+    /// Longest wait for a request's body once its headers arrived; 408 then.
+    pub body_timeout: Duration,
+    /// Longest a write of the reply may make no progress (a client that
+    /// does not read); the connection is then closed.
+    pub write_timeout: Duration,
+    /// Most open connections; more are answered 503 and closed.
+    pub max_connections: usize,
+    /// How long in-flight requests may go on after SIGTERM or Ctrl-C
+    /// before their solves are cancelled and the server exits.
+    pub shutdown_grace: Duration,
 }
 
 impl Default for Config {
@@ -47,6 +67,11 @@ impl Default for Config {
             max_concurrent_solves: std::thread::available_parallelism().map_or(2, |n| n.get()),
             solve_timeout: Duration::from_secs(10),
             web_dir: None,
+            idle_timeout: Duration::from_secs(10),
+            body_timeout: Duration::from_secs(10),
+            write_timeout: Duration::from_secs(10),
+            max_connections: 512,
+            shutdown_grace: Duration::from_secs(10),
         }
     }
 }
@@ -54,23 +79,42 @@ impl Default for Config {
 /// The whole application: API routes, `/openapi.json`, `/docs`, and the
 /// page at `/` when `config.web_dir` is set.
 pub fn app(config: &Config) -> Router {
-    let (api, spec) = routes::router(config).split_for_parts();
+    app_with_solver(config).0
+}
+
+/// [`app`] and the solver pool its routes share (for cancelling at shutdown).
+pub(crate) fn app_with_solver(config: &Config) -> (Router, Solver) {
+    let solver = Solver::new(config.max_concurrent_solves, config.solve_timeout);
+    let (api, spec) = routes::router(solver.clone()).split_for_parts();
     let spec = spec::finish(spec, config);
-    let router = api.merge(SwaggerUi::new("/docs").url("/openapi.json", spec)).method_not_allowed_fallback(|| async {
-        problem_response(Problem::new(ProblemKind::MethodNotAllowed, "this route does not accept that method"))
-    });
+    // The Swagger UI must not send the spec to an online validator.
+    let docs = SwaggerUi::new("/docs")
+        .url("/openapi.json", spec)
+        .config(utoipa_swagger_ui::Config::new(["/openapi.json"]).validator_url("none"));
     let not_found =
         || async { problem_response(Problem::new(ProblemKind::NotFound, "no such route; see /docs for the API")) };
+    let router = api
+        .merge(docs)
+        // An unknown API path is no route whatever the method, even with the page served.
+        .route("/v1/{*rest}", axum::routing::any(not_found))
+        .method_not_allowed_fallback(|| async {
+            problem_response(Problem::new(ProblemKind::MethodNotAllowed, "this route does not accept that method"))
+        });
     let router = match &config.web_dir {
         Some(dir) => router.fallback_service(ServeDir::new(dir).not_found_service(axum::routing::any(not_found))),
         None => router.fallback(not_found),
     };
-    router
+    let router = router
         .layer(axum::extract::DefaultBodyLimit::max(config.max_body_bytes))
+        .layer(axum::Extension(extract::BodyTimeout(config.body_timeout)))
+        .layer(from_fn(guard::problem_bodies))
+        .layer(axum::middleware::from_fn_with_state(config.max_body_bytes, guard::limit_request))
         .layer(CatchPanicLayer::custom(|_| {
             problem_response(Problem::new(ProblemKind::Internal, "the server hit a bug; please report it"))
         }))
-        .layer(TraceLayer::new_for_http())
+        .layer(from_fn(guard::security_headers))
+        .layer(TraceLayer::new_for_http());
+    (router, solver)
 }
 
 /// A core reply as an HTTP response.

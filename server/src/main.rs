@@ -2,7 +2,7 @@
 //! OpenAPI spec.
 
 use clap::{Parser, Subcommand};
-use gaitlab_server::{Config, app, openapi};
+use gaitlab_server::{Config, openapi, serve};
 use std::net::SocketAddr;
 use std::path::PathBuf;
 use std::time::Duration;
@@ -28,6 +28,21 @@ struct Cli {
     /// Longest a solve may take, queueing included, in milliseconds.
     #[arg(long, env = "GAITLAB_SOLVE_TIMEOUT_MS", default_value_t = 10_000)]
     solve_timeout_ms: u64,
+    /// Longest wait for a request's headers, idle keep-alive included, in milliseconds.
+    #[arg(long, env = "GAITLAB_IDLE_TIMEOUT_MS", default_value_t = 10_000)]
+    idle_timeout_ms: u64,
+    /// Longest wait for a request's body after its headers, in milliseconds (then 408).
+    #[arg(long, env = "GAITLAB_BODY_TIMEOUT_MS", default_value_t = 10_000)]
+    body_timeout_ms: u64,
+    /// Longest a reply's write may stall on a client that does not read, in milliseconds.
+    #[arg(long, env = "GAITLAB_WRITE_TIMEOUT_MS", default_value_t = 10_000)]
+    write_timeout_ms: u64,
+    /// Most open connections (keep it below the process's file-descriptor limit); more get 503.
+    #[arg(long, env = "GAITLAB_MAX_CONNECTIONS", default_value_t = 512)]
+    max_connections: usize,
+    /// After SIGTERM or Ctrl-C, how long in-flight requests may finish before their solves are cancelled, in milliseconds.
+    #[arg(long, env = "GAITLAB_SHUTDOWN_GRACE_MS", default_value_t = 10_000)]
+    shutdown_grace_ms: u64,
 }
 
 #[derive(Subcommand)]
@@ -55,6 +70,11 @@ async fn main() -> std::io::Result<()> {
         max_concurrent_solves: cli.max_concurrent_solves.unwrap_or(defaults.max_concurrent_solves),
         solve_timeout: Duration::from_millis(cli.solve_timeout_ms),
         web_dir: cli.web_dir,
+        idle_timeout: Duration::from_millis(cli.idle_timeout_ms),
+        body_timeout: Duration::from_millis(cli.body_timeout_ms),
+        write_timeout: Duration::from_millis(cli.write_timeout_ms),
+        max_connections: cli.max_connections,
+        shutdown_grace: Duration::from_millis(cli.shutdown_grace_ms),
     };
     if let Some(dir) = &config.web_dir
         && !dir.join("index.html").is_file()
@@ -63,12 +83,15 @@ async fn main() -> std::io::Result<()> {
     }
     let listener = tokio::net::TcpListener::bind(cli.bind).await?;
     tracing::info!("gaitlab listening on http://{}", listener.local_addr()?);
-    axum::serve(listener, app(&config)).with_graceful_shutdown(shutdown_signal()).await?;
+    serve(listener, config, shutdown_signal()).await?;
     tracing::info!("gaitlab stopped");
-    Ok(())
+    // Solves cancelled at the end of the grace period may still be
+    // unwinding on blocking threads: do not wait for them.
+    std::process::exit(0)
 }
 
-/// Resolves on SIGINT (Ctrl-C) or SIGTERM; in-flight requests then finish.
+/// Resolves on SIGINT (Ctrl-C) or SIGTERM; in-flight requests then get
+/// the shutdown grace period.
 async fn shutdown_signal() {
     let ctrl_c = async {
         if tokio::signal::ctrl_c().await.is_err() {

@@ -1,8 +1,10 @@
 //! The API routes: each extracts, calls one `core::api` function, responds.
 
 use crate::extract::JsonBody;
+use crate::extract::RawBody;
 use crate::solver::Solver;
-use crate::{Config, problem_response, reply_response};
+use crate::{problem_response, reply_response};
+use axum::extract::rejection::PathRejection;
 use axum::extract::{Path, RawQuery, State};
 use axum::http::{HeaderMap, header};
 use axum::response::Response;
@@ -10,7 +12,7 @@ use gaitlab_core::api::{self, Health, RobotList, model::RobotModel};
 use utoipa_axum::{router::OpenApiRouter, routes};
 
 /// All API routes with their OpenAPI operations.
-pub fn router(config: &Config) -> OpenApiRouter {
+pub fn router(solver: Solver) -> OpenApiRouter {
     OpenApiRouter::new()
         .routes(routes!(healthz))
         .routes(routes!(list_robots))
@@ -33,7 +35,7 @@ pub fn router(config: &Config) -> OpenApiRouter {
         .routes(routes!(parallelogram_forward))
         .routes(routes!(parallelogram_gait))
         .routes(routes!(parallelogram_turn))
-        .with_state(Solver::new(config.max_concurrent_solves, config.solve_timeout))
+        .with_state(solver)
 }
 
 /// Liveness and version.
@@ -57,8 +59,14 @@ async fn list_robots() -> Response {
     params(("id" = String, Path, description = "Preset id from `GET /v1/robots`", example = "forrest")),
     responses((status = 200, description = "The model", body = RobotModel))
 )]
-async fn get_robot(Path(id): Path<String>) -> Response {
-    reply_response(api::reply(api::get_robot(&id)))
+async fn get_robot(id: Result<Path<String>, PathRejection>) -> Response {
+    match id {
+        Ok(Path(id)) => reply_response(api::reply(api::get_robot(&id))),
+        Err(e) => problem_response(api::Problem::new(
+            api::ProblemKind::NotFound,
+            format!("no such robot: the id in the path cannot be read ({e}); see GET /v1/robots"),
+        )),
+    }
 }
 
 /// Converts a URDF into a gaitlab model: fixed joints merged, floating base
@@ -146,7 +154,7 @@ async fn ft_zmp(
     State(solver): State<Solver>,
     headers: HeaderMap,
     RawQuery(query): RawQuery,
-    body: axum::body::Bytes,
+    RawBody(body): RawBody,
 ) -> Response {
     let content_type = headers.get(header::CONTENT_TYPE).and_then(|v| v.to_str().ok()).unwrap_or("");
     if content_type.split(';').next().unwrap_or("").trim().eq_ignore_ascii_case("text/csv") {

@@ -2,6 +2,7 @@
 //! service description, the limits, and the error responses every
 //! operation shares.
 
+use crate::guard::{MAX_HEADER_BYTES, MAX_HEADERS, MAX_URI_BYTES};
 use crate::{Config, routes};
 use gaitlab_core::api::Problem;
 use gaitlab_core::api::drives::{MAX_CURVE_SAMPLES, MAX_GRID_SAMPLES};
@@ -32,7 +33,7 @@ struct ApiDoc;
 /// The spec of the server with default settings (what `openapi/openapi.json` holds).
 pub fn openapi() -> OpenApi {
     let config = Config::default();
-    let (_, spec) = routes::router(&config).split_for_parts();
+    let (_, spec) = routes::router(crate::Solver::new(1, config.solve_timeout)).split_for_parts();
     finish(spec, &config)
 }
 
@@ -57,17 +58,34 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          {MAX_LINKS} links, ≤ {MAX_JOINTS} joints, ≤ {MAX_FRAMES} frames, ≤ {MAX_POLYGON_VERTICES} sole \
          vertices; URDF text ≤ {MAX_URDF_BYTES} bytes. Explicit joint trajectories ≤ {MAX_TRAJECTORY_SAMPLES} \
          samples; drive curves ≤ {MAX_CURVE_SAMPLES} samples, ankle grids ≤ {MAX_GRID_SAMPLES}² poses; \
-         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples.",
+         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples.\n\n\
+         **Connections.** URI ≤ {MAX_URI_BYTES} bytes (414); ≤ {MAX_HEADERS} headers of ≤ {MAX_HEADER_BYTES} bytes \
+         in all (431); a declared `Content-Length` over the body limit is answered 413 before the body is read \
+         (and `Expect: 100-continue` then gets no `100 Continue`). A request's headers must arrive within \
+         {idle} s, and an idle keep-alive connection is closed after as long (`--idle-timeout-ms`); its body \
+         within {body_s} s (408; `--body-timeout-ms`); a reply whose write makes no progress for {write} s is \
+         dropped with its connection (`--write-timeout-ms`); at most {conns} connections are open at once, \
+         more get 503 `overloaded` and are closed (`--max-connections`). Every error, the HTTP layer's own \
+         included, is `application/problem+json`.",
         body = config.max_body_bytes,
         timeout = config.solve_timeout.as_secs_f64(),
+        idle = config.idle_timeout.as_secs_f64(),
+        body_s = config.body_timeout.as_secs_f64(),
+        write = config.write_timeout.as_secs_f64(),
+        conns = config.max_connections,
     ));
     for (path, item) in doc.paths.paths.iter_mut() {
         for (method, op) in [(HttpMethod::Get, &mut item.get), (HttpMethod::Post, &mut item.post)] {
             let Some(op) = op else { continue };
-            let mut errors = vec![("500", "A bug in gaitlab")];
+            let mut errors = vec![
+                ("500", "A bug in gaitlab"),
+                ("414", "The URI is longer than the server accepts"),
+                ("431", "The headers are larger than the server accepts"),
+            ];
             if method == HttpMethod::Post {
                 errors.extend([
-                    ("400", "The body is not valid JSON"),
+                    ("400", "The body is not valid JSON, or the HTTP request is malformed"),
+                    ("408", "The body did not arrive within the body timeout"),
                     ("413", "The body is larger than the server accepts"),
                     ("415", "The body is not application/json"),
                     ("422", "Invalid values, an invalid model, or an infeasible request; `errors` points at the fields"),

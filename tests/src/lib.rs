@@ -148,8 +148,7 @@ impl TestServer {
             tokio::runtime::Builder::new_multi_thread().worker_threads(2).enable_all().build().expect("tokio runtime");
         let listener = runtime.block_on(tokio::net::TcpListener::bind("127.0.0.1:0")).expect("bind a loopback port");
         let base = format!("http://{}", listener.local_addr().expect("local addr"));
-        let app = gaitlab_server::app(&config);
-        runtime.spawn(async move { axum::serve(listener, app).await });
+        runtime.spawn(gaitlab_server::serve(listener, config, std::future::pending()));
         TestServer { base, runtime, client: reqwest::Client::new() }
     }
 

@@ -71,6 +71,14 @@ pub enum ProblemKind {
     SolveTimeout,
     /// 500: a bug in gaitlab.
     Internal,
+    /// 400: the HTTP request itself is broken (a path that is not UTF-8, a bad header).
+    BadRequest,
+    /// 408: the request's body did not arrive in time.
+    RequestTimeout,
+    /// 414: the request's URI is longer than the server accepts.
+    UriTooLong,
+    /// 431: the request's headers are larger than the server accepts.
+    HeadersTooLarge,
 }
 
 impl ProblemKind {
@@ -92,6 +100,10 @@ impl ProblemKind {
             ProblemKind::Overloaded => (503, "overloaded", "The server is busy; retry shortly"),
             ProblemKind::SolveTimeout => (503, "solve_timeout", "The solve took longer than the server allows"),
             ProblemKind::Internal => (500, "internal_error", "Internal error"),
+            ProblemKind::BadRequest => (400, "bad_request", "The HTTP request is malformed"),
+            ProblemKind::RequestTimeout => (408, "request_timeout", "The request body did not arrive in time"),
+            ProblemKind::UriTooLong => (414, "uri_too_long", "The request URI is too long"),
+            ProblemKind::HeadersTooLarge => (431, "headers_too_large", "The request headers are too large"),
         }
     }
 }
