@@ -5,7 +5,10 @@
 use crate::{Config, routes};
 use gaitlab_core::api::Problem;
 use gaitlab_core::api::drives::{MAX_CURVE_SAMPLES, MAX_GRID_SAMPLES};
-use gaitlab_core::api::limits::{MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES, MAX_URDF_BYTES};
+use gaitlab_core::api::limits::{
+    MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES, MAX_URDF_BYTES, MAX_URDF_DEPTH, MAX_URDF_ELEMENTS,
+    MAX_URDF_JOINTS, MAX_URDF_LINKS,
+};
 use gaitlab_core::api::motion::MAX_TRAJECTORY_SAMPLES;
 use gaitlab_core::parallelogram::gait::{MAX_GAIT_SAMPLES, MAX_GAIT_STEPS};
 use gaitlab_core::parallelogram::turn::MAX_TURN_SAMPLES;
@@ -55,7 +58,9 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          ≤ {timeout} s including queueing (503 `solve_timeout`; `--solve-timeout-ms`); concurrent solves \
          bounded (`--max-concurrent-solves`; 503 `overloaded` when none frees up in time). Models: ≤ \
          {MAX_LINKS} links, ≤ {MAX_JOINTS} joints, ≤ {MAX_FRAMES} frames, ≤ {MAX_POLYGON_VERTICES} sole \
-         vertices; URDF text ≤ {MAX_URDF_BYTES} bytes. Explicit joint trajectories ≤ {MAX_TRAJECTORY_SAMPLES} \
+         vertices; URDF text ≤ {MAX_URDF_BYTES} bytes, elements nested ≤ {MAX_URDF_DEPTH} deep, ≤ \
+         {MAX_URDF_ELEMENTS} elements, ≤ {MAX_URDF_LINKS} `<link>` and ≤ {MAX_URDF_JOINTS} `<joint>` elements (links \
+         merged through fixed joints become frames), and the imported model within the model limits. Explicit joint trajectories ≤ {MAX_TRAJECTORY_SAMPLES} \
          samples; drive curves ≤ {MAX_CURVE_SAMPLES} samples, ankle grids ≤ {MAX_GRID_SAMPLES}² poses; \
          parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples.",
         body = config.max_body_bytes,

@@ -1,9 +1,10 @@
 //! `POST /v1/robots/import/urdf`: URDF text → robot model + warnings.
 
 use super::Warning;
-use super::limits::MAX_URDF_BYTES;
+use super::limits::{MAX_POLYGON_VERTICES, MAX_URDF_BYTES};
 use super::model::{Origin, RobotModel, SideName, model_problem};
 use super::problem::{Problem, ProblemKind};
+use crate::model::ModelItem;
 use crate::model::urdf::{UrdfError, UrdfFoot, import};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
@@ -22,8 +23,8 @@ pub struct UrdfFootRequest {
     /// only with `sole_polygon_m`.
     #[serde(default)]
     pub sole_origin: Option<Origin>,
-    /// Convex sole outline in the sole frame (m). If omitted, the bottom
-    /// face of the link's `<collision><box>` is used.
+    /// Convex sole outline in the sole frame (m), at most 64 vertices. If
+    /// omitted, the bottom face of the link's `<collision><box>` is used.
     #[serde(default)]
     pub sole_polygon_m: Option<Vec<[f64; 2]>>,
 }
@@ -37,9 +38,10 @@ pub struct UrdfFootRequest {
 })))]
 #[serde(deny_unknown_fields)]
 pub struct UrdfImportRequest {
-    /// The URDF document (at most 1.5 MB); mesh files are never read.
+    /// The URDF document (at most 1.5 MB, elements nested at most 32
+    /// deep, at most 20,000 elements); mesh files are never read.
     pub urdf: String,
-    /// The two feet.
+    /// The two feet, one left and one right.
     pub feet: Vec<UrdfFootRequest>,
     /// Model name (default: the URDF robot name).
     #[serde(default)]
@@ -64,6 +66,7 @@ pub fn import_urdf(req: UrdfImportRequest) -> Result<UrdfImportResponse, Problem
             format!("{} bytes of URDF; at most {MAX_URDF_BYTES} are accepted", req.urdf.len()),
         ));
     }
+    check_feet(&req.feet)?;
     let mut feet = Vec::with_capacity(req.feet.len());
     for (i, f) in req.feet.iter().enumerate() {
         let sole = match (&f.sole_polygon_m, &f.sole_origin) {
@@ -84,13 +87,22 @@ pub fn import_urdf(req: UrdfImportRequest) -> Result<UrdfImportResponse, Problem
     }
     let (model, warnings) = import(&req.urdf, &feet, req.name.as_deref()).map_err(|e| match e {
         UrdfError::Parse(m) => Problem::field(ProblemKind::InvalidUrdf, "/urdf", format!("URDF does not parse: {m}")),
-        UrdfError::Unsupported(m) => Problem::field(ProblemKind::InvalidUrdf, "/urdf", m),
+        UrdfError::Unsupported(m) | UrdfError::TooLarge(m) => Problem::field(ProblemKind::InvalidUrdf, "/urdf", m),
         UrdfError::Foot { index, field, message } => Problem::invalid(format!("/feet/{index}/{field}"), message),
         UrdfError::Model(problems) => {
             let mut p = model_problem("/urdf", &problems);
-            // Items are named in each message; the pointer can only say "in the URDF".
-            for e in &mut p.errors {
-                e.pointer = "/urdf".into();
+            // The feet are the request's (in its order); links, joints and
+            // frames are named in each message, and the pointer can only
+            // say "in the URDF".
+            for (e, problem) in p.errors.iter_mut().zip(&problems) {
+                e.pointer = match (problem.item, problem.field) {
+                    (ModelItem::Foot(i), "") => format!("/feet/{i}"),
+                    // The sole frame is named after the link.
+                    (ModelItem::Foot(i), "frame") => format!("/feet/{i}/link"),
+                    (ModelItem::Foot(i), field) => format!("/feet/{i}/{field}"),
+                    (ModelItem::Model, "feet") => "/feet".into(),
+                    _ => "/urdf".into(),
+                };
             }
             p
         }
@@ -99,4 +111,34 @@ pub fn import_urdf(req: UrdfImportRequest) -> Result<UrdfImportResponse, Problem
         model: RobotModel::from_model(&model),
         warnings: warnings.into_iter().map(|m| Warning::general("urdf_import", m)).collect(),
     })
+}
+
+/// Two feet, one per side, with soles within the vertex cap: checked on
+/// the request before the URDF is read.
+fn check_feet(feet: &[UrdfFootRequest]) -> Result<(), Problem> {
+    if feet.len() > 2 {
+        return Err(Problem::invalid(
+            "/feet/2",
+            format!("{} feet; a biped has two, one left and one right", feet.len()),
+        ));
+    }
+    match feet {
+        [a, b] if a.side == b.side => {
+            let side = if a.side == SideName::Left { "left" } else { "right" };
+            return Err(Problem::invalid("/feet/1/side", format!("both feet are {side}; give one left and one right")));
+        }
+        [_, _] => {}
+        _ => return Err(Problem::invalid("/feet", format!("{} feet; give two, one left and one right", feet.len()))),
+    }
+    for (i, f) in feet.iter().enumerate() {
+        if let Some(polygon) = &f.sole_polygon_m
+            && polygon.len() > MAX_POLYGON_VERTICES
+        {
+            return Err(Problem::invalid(
+                format!("/feet/{i}/sole_polygon_m"),
+                format!("{} vertices; at most {MAX_POLYGON_VERTICES} are allowed", polygon.len()),
+            ));
+        }
+    }
+    Ok(())
 }

@@ -19,6 +19,18 @@
 //!
 //! Feet are named by the caller (no frame names are guessed).
 //!
+//! Size caps first: before any parser that recurses (roxmltree, then
+//! urdf-rs's RustyXML and serde-xml-rs) sees the text, a streaming
+//! `quick-xml` pass ([`scan`], one loop, no recursion) checks that the
+//! root element is `<robot>`, that there is no DTD, and the nesting depth,
+//! element count and `<link>`/`<joint>` counts against
+//! [`crate::api::limits`] — a few thousand nested elements used to overflow
+//! the stack. After the conversion the model's bodies, joints and frames
+//! are checked against the caps every other operation applies. Merged
+//! links count as frames: 10,000 links on fixed joints would make few
+//! bodies but 10,000 frames, and are refused by the `<link>` count (and
+//! the element count) before parsing.
+//!
 //! Error positions: urdf-rs reports what is wrong but not where, so the
 //! text is first checked with `roxmltree` (XML syntax errors come with
 //! line and column), and when urdf-rs then fails, the numeric attributes
@@ -28,6 +40,9 @@
 use super::inertia::MassProperties;
 use super::{
     FootSpec, FrameSpec, JointKind, JointLimits, JointSpec, LinkSpec, Model, ModelBuilder, ModelProblem, Side,
+};
+use crate::api::limits::{
+    MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_URDF_DEPTH, MAX_URDF_ELEMENTS, MAX_URDF_JOINTS, MAX_URDF_LINKS,
 };
 use nalgebra::{Isometry3, Point2, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
@@ -51,6 +66,9 @@ pub enum UrdfError {
     Parse(String),
     /// The URDF parses but uses something gaitlab does not model.
     Unsupported(String),
+    /// The URDF is larger than a cap of [`crate::api::limits`] (nesting,
+    /// elements, links, joints, frames).
+    TooLarge(String),
     /// Foot `index` of the request cannot be set up.
     Foot {
         /// Index into the request's feet.
@@ -186,6 +204,18 @@ pub fn import(urdf: &str, feet: &[UrdfFoot], name: Option<&str>) -> Result<(Mode
             fixed_names.join(", ")
         ));
     }
+    let counts = [
+        ("moving links", body_order.len(), MAX_LINKS),
+        ("moving joints", body_order.len() - 1, MAX_JOINTS),
+        ("links merged through fixed joints (kept as frames)", fixed_names.len(), MAX_FRAMES),
+    ];
+    for (what, n, max) in counts {
+        if n > max {
+            return Err(UrdfError::TooLarge(format!(
+                "{n} {what}; a model has at most {max} (the caps of every operation that takes a model)"
+            )));
+        }
+    }
     let unreached: Vec<&str> =
         robot.links.iter().map(|l| l.name.as_str()).filter(|n| !merged.contains_key(n) && *n != root).collect();
     if !unreached.is_empty() {
@@ -264,8 +294,115 @@ const NUMERIC_ATTRIBUTES: [&str; 20] = [
     "friction",
 ];
 
-/// Parses URDF text, with the best position information available.
+/// Checks the XML's shape and size in one streaming pass, before any
+/// recursive parser runs: the root is `<robot>`, no DTD, nesting at most
+/// [`MAX_URDF_DEPTH`] deep, at most [`MAX_URDF_ELEMENTS`] elements and at
+/// most [`MAX_URDF_LINKS`] `<link>` and [`MAX_URDF_JOINTS`] `<joint>`
+/// children of the root. Comments, CDATA, processing instructions and
+/// attribute values (`>` included) are skipped by the reader, so only real
+/// elements count. An XML error stops the scan (no parser runs after it).
+pub fn scan(urdf: &str) -> Result<(), UrdfError> {
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(urdf);
+    let (mut depth, mut elements, mut links, mut joints) = (0_usize, 0_usize, 0_usize, 0_usize);
+    let mut root_seen = false;
+    loop {
+        let at = offset(reader.buffer_position());
+        let event = reader.read_event().map_err(|e| {
+            UrdfError::Parse(format!("XML error at {}: {e}", position(urdf, offset(reader.error_position()))))
+        })?;
+        let (element, empty) = match &event {
+            Event::Start(e) => (e, false),
+            Event::Empty(e) => (e, true),
+            Event::End(_) => {
+                depth = depth.saturating_sub(1);
+                continue;
+            }
+            Event::DocType(_) => {
+                return Err(UrdfError::Parse(format!(
+                    "{}: a DOCTYPE declaration; a URDF has none (DTDs and entities are not accepted)",
+                    position(urdf, at)
+                )));
+            }
+            Event::Eof => break,
+            _ => continue,
+        };
+        let name = element.name();
+        let name = String::from_utf8_lossy(name.as_ref());
+        let too_large = |what: String| UrdfError::TooLarge(format!("{}: <{name}>: {what}", position(urdf, at)));
+        elements += 1;
+        if depth + 1 > MAX_URDF_DEPTH {
+            return Err(too_large(format!(
+                "elements nested more than {MAX_URDF_DEPTH} deep (a URDF nests about 6 deep: robot, link, visual, geometry, mesh)"
+            )));
+        }
+        if elements > MAX_URDF_ELEMENTS {
+            return Err(too_large(format!("more than {MAX_URDF_ELEMENTS} XML elements")));
+        }
+        match depth {
+            0 if root_seen => {
+                return Err(UrdfError::Parse(format!(
+                    "{}: <{name}> after the <robot> element; a URDF has one root element",
+                    position(urdf, at)
+                )));
+            }
+            0 if name != "robot" => {
+                return Err(UrdfError::Parse(format!(
+                    "{}: the root element is <{name}>; a URDF's root element is <robot>",
+                    position(urdf, at)
+                )));
+            }
+            0 => root_seen = true,
+            1 if name == "link" => {
+                links += 1;
+                if links > MAX_URDF_LINKS {
+                    return Err(too_large(format!(
+                        "more than {MAX_URDF_LINKS} links (at most {MAX_LINKS} bodies and {MAX_FRAMES} links merged through fixed joints, plus a world link)"
+                    )));
+                }
+            }
+            1 if name == "joint" => {
+                joints += 1;
+                if joints > MAX_URDF_JOINTS {
+                    return Err(too_large(format!(
+                        "more than {MAX_URDF_JOINTS} joints (at most {MAX_JOINTS} moving and {MAX_FRAMES} fixed, plus a floating one)"
+                    )));
+                }
+            }
+            _ => {}
+        }
+        if !empty {
+            depth += 1;
+        }
+    }
+    if !root_seen {
+        return Err(UrdfError::Parse("no <robot> element: the text holds no XML element".into()));
+    }
+    Ok(())
+}
+
+/// A reader offset as an index into the text (the text is far shorter
+/// than `usize::MAX` on every target).
+fn offset(at: u64) -> usize {
+    usize::try_from(at).unwrap_or(usize::MAX)
+}
+
+/// "line L column C" of byte offset `at` (clamped to the text).
+fn position(text: &str, at: usize) -> String {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = &text[..at];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rfind('\n').map_or(before.chars().count(), |i| before[i + 1..].chars().count()) + 1;
+    format!("line {line} column {column}")
+}
+
+/// Parses URDF text, with the best position information available. The
+/// text is [`scan`]ned first: nothing recursive runs on unchecked text.
 fn parse(urdf: &str) -> Result<urdf_rs::Robot, UrdfError> {
+    scan(urdf)?;
     let doc = roxmltree::Document::parse(urdf).map_err(|e| UrdfError::Parse(format!("XML error: {e}")))?;
     urdf_rs::read_from_string(urdf).map_err(|e| {
         let located = doc.descendants().filter(|n| n.is_element()).find_map(|n| {
@@ -527,5 +664,96 @@ mod tests {
             import(BIPED12, &no_box, None),
             Err(UrdfError::Foot { index: 0, field: "sole_polygon_m", .. })
         ));
+    }
+
+    /// `<robot>` with `inner` between a first link and the end.
+    fn robot(inner: &str) -> String {
+        format!("<robot name=\"t\"><link name=\"a\"/>{inner}</robot>")
+    }
+
+    fn too_large(text: &str) -> String {
+        match scan(text) {
+            Err(UrdfError::TooLarge(m)) => m,
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_scan_caps_nesting_before_any_parser_recurses() {
+        // The root is level 1: 31 more levels are accepted, 32 are not.
+        let ok = robot(&format!("{}{}", "<x>".repeat(MAX_URDF_DEPTH - 1), "</x>".repeat(MAX_URDF_DEPTH - 1)));
+        assert_eq!(scan(&ok), Ok(()));
+        let deep = robot(&format!("{}{}", "<x>".repeat(MAX_URDF_DEPTH), "</x>".repeat(MAX_URDF_DEPTH)));
+        let m = too_large(&deep);
+        assert!(m.contains("line 1") && m.contains("nested more than 32"), "{m}");
+        // The finding's crasher (4,000 levels, which overflowed the stack in
+        // urdf-rs) is refused by the import itself, with no parser run.
+        let crasher = robot(&format!("{}{}", "<x>".repeat(4000), "</x>".repeat(4000)));
+        assert!(matches!(import(&crasher, &feet(), None), Err(UrdfError::TooLarge(_))));
+        // Self-closing elements do not nest.
+        assert_eq!(scan(&robot(&"<x/>".repeat(100))), Ok(()));
+    }
+
+    #[test]
+    fn the_scan_caps_elements_links_and_joints_and_names_the_line() {
+        let many = robot(&"<x/>\n".repeat(MAX_URDF_ELEMENTS));
+        let m = too_large(&many);
+        assert!(m.contains(&format!("more than {MAX_URDF_ELEMENTS} XML elements")), "{m}");
+        // <robot> and <link> are on line 1: the element past the cap is on line cap − 1.
+        assert!(m.starts_with(&format!("line {} column 1: <x>", MAX_URDF_ELEMENTS - 1)), "{m}");
+        let links: String = (0..MAX_URDF_LINKS).map(|i| format!("<link name=\"l{i}\"/>")).collect();
+        assert!(too_large(&robot(&links)).contains("links"));
+        let joints = "<joint name=\"j\" type=\"fixed\"/>".repeat(MAX_URDF_JOINTS + 1);
+        assert!(too_large(&robot(&joints)).contains("joints"));
+        // Only the root's children count: a transmission's <joint> is not a joint.
+        let nested = format!("<transmission>{}</transmission>", "<joint name=\"j\"/>".repeat(MAX_URDF_JOINTS + 1));
+        assert_eq!(scan(&robot(&nested)), Ok(()));
+    }
+
+    #[test]
+    fn the_scan_skips_comments_cdata_instructions_and_quoted_brackets() {
+        let tags = format!("{}{}", "<x>".repeat(100), "</x>".repeat(100));
+        for inner in [
+            format!("<!-- {tags} -->"),
+            format!("<x><![CDATA[{tags}]]></x>"),
+            format!("<?gaitlab {tags} ?>"),
+            "<x note=\"a > b\" other='>>'/>".to_string(),
+        ] {
+            assert_eq!(scan(&robot(&inner)), Ok(()), "{inner}");
+        }
+        assert_eq!(scan(BIPED12), Ok(()));
+    }
+
+    #[test]
+    fn the_scan_wants_one_robot_root_and_no_dtd() {
+        for (text, expected) in [
+            ("<model name=\"x\"><link name=\"a\"/></model>", "root element is <model>"),
+            ("<robot name=\"x\"/><robot name=\"y\"/>", "one root element"),
+            ("<!DOCTYPE robot [<!ENTITY e \"<x/>\">]><robot name=\"x\">&e;</robot>", "DOCTYPE"),
+            ("just text", "no <robot> element"),
+            ("<robot name=\"x\"><link></robot>", "XML error at line 1"),
+        ] {
+            match scan(text) {
+                Err(UrdfError::Parse(m)) => assert!(m.contains(expected), "{text}: {m}"),
+                other => panic!("{text}: {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn models_over_the_api_caps_are_refused_after_conversion() {
+        // A star of 300 moving links passes the XML caps but makes more
+        // bodies than any operation accepts.
+        let mut star = String::from("<robot name=\"star\"><link name=\"hub\"/>");
+        for i in 0..299 {
+            star += &format!(
+                "<link name=\"s{i}\"/><joint name=\"j{i}\" type=\"continuous\"><parent link=\"hub\"/><child link=\"s{i}\"/><axis xyz=\"0 0 1\"/></joint>"
+            );
+        }
+        star += "</robot>";
+        match import(&star, &[], None) {
+            Err(UrdfError::TooLarge(m)) => assert!(m.starts_with("300 moving links"), "{m}"),
+            other => panic!("{other:?}"),
+        }
     }
 }
