@@ -6,6 +6,7 @@
 //! Units are SI and named by suffix: N·m (`_nm`), rad/s (`_radps`), N
 //! (`_n`), m/s (`_mps`), m (`_m`), kg (`_kg`), V (`_v`).
 
+use super::json;
 use super::problem::{FieldError, Problem, ProblemKind};
 use crate::actuation::catalog::{
     Access, Actuator, ActuatorProblem, ForceSpeed, Linear, MotorConstants, Ratings, Rotary, RotaryRating, Source,
@@ -15,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 /// An actuator: a hobby servo, a robot joint's whole drive, or a linear
 /// actuator.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[cfg_attr(feature = "openapi", schema(example = json!({
     "kind": "rotary_servo",
@@ -119,6 +120,70 @@ pub enum ActuatorSpec {
         sources: Vec<SourceSpec>,
     },
 }
+
+/// [`ActuatorSpec`] read externally tagged ([`json::InternallyTagged`]).
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "ActuatorSpec", rename_all = "snake_case", deny_unknown_fields)]
+enum ActuatorSpecTwin {
+    RotaryServo {
+        id: String,
+        name: String,
+        #[serde(default)]
+        mass_kg: Option<f64>,
+        ratings: Vec<ServoRatingSpec>,
+        #[serde(default)]
+        continuous_torque_nm: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        motor: Option<MotorSpec>,
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        sources: Vec<SourceSpec>,
+    },
+    JointDrive {
+        id: String,
+        name: String,
+        #[serde(default)]
+        mass_kg: Option<f64>,
+        ratings: Vec<JointRatingSpec>,
+        #[serde(default)]
+        continuous_torque_nm: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        motor: Option<MotorSpec>,
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        sources: Vec<SourceSpec>,
+    },
+    LinearActuator {
+        id: String,
+        name: String,
+        #[serde(default)]
+        mass_kg: Option<f64>,
+        #[serde(default)]
+        gear_ratio: Option<f64>,
+        #[serde(default)]
+        stroke_m: Option<f64>,
+        #[serde(default)]
+        closed_length_m: Option<f64>,
+        #[serde(default)]
+        rated_supply_v: Vec<f64>,
+        max_force_n: f64,
+        #[serde(default)]
+        stall_force_n: Option<f64>,
+        #[serde(default)]
+        max_static_force_n: Option<f64>,
+        #[serde(default)]
+        no_load_speed_mps: Option<f64>,
+        #[serde(default)]
+        peak_power: Option<ForceSpeedSpec>,
+        #[serde(default)]
+        back_drive_force_n: Option<f64>,
+        #[serde(default)]
+        duty_cycle_limit: Option<f64>,
+        self_locking: bool,
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        sources: Vec<SourceSpec>,
+    },
+}
+
+json::deserialize_internally_tagged!(ActuatorSpec, "kind", ActuatorSpecTwin);
 
 /// A servo rating: the torque–speed line at one supply voltage.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

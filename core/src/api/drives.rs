@@ -12,6 +12,7 @@
 //! available, τ_max N(q) η_f; the joint speed available is ω_max / |N(q)|.
 
 use super::actuators::ActuatorSpec;
+use super::json;
 use super::problem::Problem;
 use crate::actuation::ball_screw_knee::{KneeParams, MotorLimits};
 use crate::actuation::catalog::{Actuator, ActuatorKind, Ratings, find};
@@ -46,7 +47,7 @@ impl EfficiencySpec {
 }
 
 /// How a joint's actuator drives it.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum DriveSpec {
@@ -139,8 +140,71 @@ pub enum DriveSpec {
     },
 }
 
+/// [`DriveSpec`] read externally tagged ([`json::InternallyTagged`]).
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "DriveSpec", rename_all = "snake_case", deny_unknown_fields)]
+enum DriveSpecTwin {
+    Direct {
+        #[serde(default)]
+        mounting_offset_rad: f64,
+    },
+    Gear {
+        ratio: f64,
+        #[serde(default)]
+        efficiency: Option<EfficiencySpec>,
+    },
+    BallScrewKnee {
+        #[serde(default)]
+        thigh_point_m: Option<[f64; 2]>,
+        #[serde(default)]
+        calf_point_m: Option<[f64; 2]>,
+        #[serde(default)]
+        screw_pitch_m: Option<f64>,
+        #[serde(default)]
+        spring_stiffness_n_per_m: Option<f64>,
+        #[serde(default)]
+        spring_max_force_n: Option<f64>,
+        #[serde(default)]
+        efficiency: Option<EfficiencySpec>,
+        #[serde(default)]
+        screw_length_range_m: Option<[f64; 2]>,
+    },
+    ParallelAnkle {
+        #[serde(default)]
+        foot_points_m: Option<[[f64; 3]; 2]>,
+        #[serde(default)]
+        slider_lines_m: Option<[[f64; 2]; 2]>,
+        #[serde(default)]
+        rod_length_m: Option<f64>,
+        #[serde(default)]
+        calf_length_m: Option<f64>,
+        #[serde(default)]
+        drum_radius_m: Option<[f64; 2]>,
+        #[serde(default)]
+        slider_travel_m: Option<[f64; 2]>,
+        #[serde(default)]
+        spring_stiffness_n_per_m: Option<f64>,
+        #[serde(default)]
+        spring_max_force_n: Option<f64>,
+        #[serde(default)]
+        efficiency: Option<EfficiencySpec>,
+        #[serde(default)]
+        joint_signs: Option<[f64; 2]>,
+    },
+    LinearLink {
+        #[serde(default)]
+        geometry: Option<LinkGeometrySpec>,
+        #[serde(default)]
+        stroke_m: Option<f64>,
+        #[serde(default)]
+        efficiency: Option<EfficiencySpec>,
+    },
+}
+
+json::deserialize_internally_tagged!(DriveSpec, "type", DriveSpecTwin);
+
 /// Where a linear actuator sits.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum LinkGeometrySpec {
@@ -159,6 +223,16 @@ pub enum LinkGeometrySpec {
         retracted_length_m: f64,
     },
 }
+
+/// [`LinkGeometrySpec`] read externally tagged ([`json::InternallyTagged`]).
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "LinkGeometrySpec", rename_all = "snake_case", deny_unknown_fields)]
+enum LinkGeometrySpecTwin {
+    Prismatic { extension_at_zero_m: f64 },
+    Revolute { parent_point_m: [f64; 2], child_point_m: [f64; 2], retracted_length_m: f64 },
+}
+
+json::deserialize_internally_tagged!(LinkGeometrySpec, "type", LinkGeometrySpecTwin);
 
 /// A drive ready to map joint states, with the signs that carry the
 /// robot's joints into its own convention.
@@ -329,15 +403,14 @@ pub enum ActuatorRef {
 }
 
 /// By hand rather than `untagged`, so that a wrong inline actuator says
-/// what is wrong with it rather than "matches no variant".
+/// what is wrong with it rather than "matches no variant", and read
+/// through `json::nested`, so that the problem points inside it.
 impl<'de> Deserialize<'de> for ActuatorRef {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         use serde::de::Error;
         match serde_json::Value::deserialize(d)? {
             serde_json::Value::String(id) => Ok(ActuatorRef::Id(id)),
-            v @ serde_json::Value::Object(_) => {
-                ActuatorSpec::deserialize(v).map(|s| ActuatorRef::Inline(Box::new(s))).map_err(D::Error::custom)
-            }
+            v @ serde_json::Value::Object(_) => json::nested(&v).map(|s| ActuatorRef::Inline(Box::new(s))),
             other => Err(D::Error::custom(format!(
                 "expected a catalogue id (a string) or an inline actuator (an object with a kind), got {other}"
             ))),

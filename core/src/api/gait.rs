@@ -2,6 +2,7 @@
 //! generator → the walking pattern, its diagnostics and, on request, the
 //! joint trajectories; as JSON or as CSV (one row per sample).
 
+use super::json;
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
 use super::{Clock, Warning};
@@ -119,7 +120,7 @@ fn default_preview_jerk_weight() -> f64 {
 }
 
 /// The pattern generator and its settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum GeneratorIn {
@@ -167,6 +168,38 @@ pub enum GeneratorIn {
         jerk_weight: f64,
     },
 }
+
+/// [`GeneratorIn`] read externally tagged ([`json::InternallyTagged`]).
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "GeneratorIn", rename_all = "snake_case", deny_unknown_fields)]
+enum GeneratorInTwin {
+    Lipm,
+    PreviewControl {
+        #[serde(default = "default_preview_horizon")]
+        preview_horizon_s: f64,
+        #[serde(default = "default_preview_zmp_weight")]
+        zmp_weight: f64,
+        #[serde(default = "default_preview_jerk_weight")]
+        jerk_weight: f64,
+    },
+    CapturePoint,
+    ExtendedCapturePoint {
+        #[serde(default)]
+        ramp_in_s: Option<f64>,
+        #[serde(default)]
+        initial_com_height_m: Option<f64>,
+    },
+    ZmpQp {
+        #[serde(default = "default_qp_margin")]
+        margin_m: f64,
+        #[serde(default = "default_qp_zmp_weight")]
+        zmp_weight: f64,
+        #[serde(default = "default_qp_jerk_weight")]
+        jerk_weight: f64,
+    },
+}
+
+json::deserialize_internally_tagged!(GeneratorIn, "type", GeneratorInTwin);
 
 fn default_qp_margin() -> f64 {
     ZmpQpParams::default().margin

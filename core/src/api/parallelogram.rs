@@ -13,6 +13,7 @@
 
 use super::Warning;
 use super::drives::{ActuatorRef, DriveSpec};
+use super::json;
 use super::model::SideName;
 use super::problem::{FieldError, Problem, ProblemKind};
 use super::sizing::{JointLoadsIn, JointSizingIn, SizingRequest, SizingResponse, size_actuators};
@@ -1035,7 +1036,7 @@ fn rename_actuator_pointers(mut p: Problem, fields: &[&str]) -> Problem {
 }
 
 /// A turn profile.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum TurnProfileIn {
@@ -1049,6 +1050,16 @@ pub enum TurnProfileIn {
         ramp_s: f64,
     },
 }
+
+/// [`TurnProfileIn`] read externally tagged ([`json::InternallyTagged`]).
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "TurnProfileIn", rename_all = "snake_case", deny_unknown_fields)]
+enum TurnProfileInTwin {
+    Quintic,
+    Trapezoid { ramp_s: f64 },
+}
+
+json::deserialize_internally_tagged!(TurnProfileIn, "type", TurnProfileInTwin);
 
 /// A turn on the rotating foot pad (seed 000 §7.1); every field has the
 /// paper's case as its default (30° in 2 s on the right foot).
