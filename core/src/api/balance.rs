@@ -68,7 +68,7 @@ pub struct StaticRequest {
     /// Slope angle φ (rad) in the walking direction, |φ| < π/2: φ > 0
     /// walks uphill (gravity in the slope frame is g (−sin φ, 0, −cos φ)).
     pub slope_rad: f64,
-    /// Friction coefficient, default 0.8 (seed 000: rubber on dry concrete).
+    /// Friction coefficient, in (0, 10], default 0.8 (seed 000: rubber on dry concrete).
     #[serde(default = "default_mu")]
     pub mu: f64,
 }
@@ -150,6 +150,7 @@ pub fn static_check(req: StaticRequest) -> Result<StaticResponse, Problem> {
         }
         _ => return Err(Problem::invalid("/pose", "give a pose, or cog_m with support_polygon_m")),
     };
+    super::limits::FRICTION.check("/mu", req.mu)?;
     let check =
         incline_check(&InclineInput { cog, support: &support, slope: req.slope_rad, friction: req.mu }).map_err(
             |e| {

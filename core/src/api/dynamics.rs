@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ContactIn {
-    /// Friction coefficient μ (> 0), default 0.8 (seed 003 §7.2).
+    /// Friction coefficient μ, in (0, 10], default 0.8 (seed 003 §7.2).
     #[serde(default)]
     pub friction: Option<f64>,
     /// Least normal force on a foot in double support (N, ≥ 0), default 5.
@@ -35,9 +35,7 @@ impl ContactIn {
             min_normal_force: self.min_normal_force_n.unwrap_or(d.min_normal_force),
             ..d
         };
-        if !(p.friction.is_finite() && p.friction > 0.0) {
-            return Err(Problem::invalid(format!("{at}/friction"), "must be a finite number > 0"));
-        }
+        super::limits::FRICTION.check(&format!("{at}/friction"), p.friction)?;
         if !(p.min_normal_force.is_finite() && p.min_normal_force >= 0.0) {
             return Err(Problem::invalid(format!("{at}/min_normal_force_n"), "must be a finite number ≥ 0"));
         }
@@ -65,7 +63,7 @@ pub struct InverseDynamicsRequest {
     /// An explicit joint trajectory.
     #[serde(default)]
     pub trajectory: Option<Box<JointTrajectoryIn>>,
-    /// Gravity (m/s², along −z), default 9.80665.
+    /// Gravity (m/s², along −z), in [0, 100], default 9.80665.
     #[serde(default)]
     pub gravity_mps2: Option<f64>,
     /// Contact settings.
@@ -143,12 +141,7 @@ pub struct InverseDynamicsResponse {
 }
 
 pub(crate) fn gravity(g: Option<f64>) -> Result<f64, Problem> {
-    let g = g.unwrap_or(crate::STANDARD_GRAVITY);
-    if g.is_finite() && g >= 0.0 {
-        Ok(g)
-    } else {
-        Err(Problem::invalid("/gravity_mps2", "must be a finite number ≥ 0"))
-    }
+    super::limits::GRAVITY_OR_ZERO.check("/gravity_mps2", g.unwrap_or(crate::STANDARD_GRAVITY))
 }
 
 /// Inverse dynamics of a resolved motion, with the error as a problem.

@@ -61,11 +61,11 @@ pub struct FtSetup {
     /// Least normal force of a loaded foot (N), default 1.
     #[serde(default = "default_threshold")]
     pub threshold_n: f64,
-    /// Friction coefficient for the friction-cone check (none if omitted;
-    /// seed 000 uses 0.8, rubber on dry concrete).
+    /// Friction coefficient for the friction-cone check, in (0, 10] (none
+    /// if omitted; seed 000 uses 0.8, rubber on dry concrete).
     #[serde(default)]
     pub mu: Option<f64>,
-    /// Sample period (s), default 0.005.
+    /// Sample period (s), in (0, 1], default 0.005.
     #[serde(default = "default_dt")]
     pub dt_s: f64,
 }
@@ -215,11 +215,9 @@ fn compute(setup: &FtSetup, readings: &[[FootReading; 2]], at: &str) -> Result<F
     if !(setup.threshold_n.is_finite() && setup.threshold_n > 0.0) {
         return Err(Problem::invalid(format!("{at}/threshold_n"), "must be a finite number > 0"));
     }
-    if !(setup.dt_s.is_finite() && setup.dt_s > 0.0) {
-        return Err(Problem::invalid(format!("{at}/dt_s"), "must be a finite number > 0"));
-    }
-    if setup.mu.is_some_and(|m| !(m.is_finite() && m > 0.0)) {
-        return Err(Problem::invalid(format!("{at}/mu"), "must be a finite number > 0"));
+    super::limits::SAMPLE_PERIOD.check(&format!("{at}/dt_s"), setup.dt_s)?;
+    if let Some(mu) = setup.mu {
+        super::limits::FRICTION.check(&format!("{at}/mu"), mu)?;
     }
     let sensors = FtSensors {
         sensor_in_sole: [
@@ -312,13 +310,13 @@ pub struct FtCsvQuery {
     /// Right sole yaw (rad).
     #[serde(default)]
     pub right_yaw_rad: Option<f64>,
-    /// Friction coefficient for the friction check.
+    /// Friction coefficient for the friction check, in (0, 10].
     #[serde(default)]
     pub mu: Option<f64>,
     /// Least normal force of a loaded foot (N), default 1.
     #[serde(default)]
     pub threshold_n: Option<f64>,
-    /// Sample period (s) when the CSV has no `t_s` column; default 0.005.
+    /// Sample period (s), in (0, 1], when the CSV has no `t_s` column; default 0.005.
     #[serde(default)]
     pub dt_s: Option<f64>,
 }

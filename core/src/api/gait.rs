@@ -308,13 +308,13 @@ pub struct GaitPlanRequest {
     /// Swing-foot apex height (m), default 0.05.
     #[serde(default = "default_step_height")]
     pub step_height_m: f64,
-    /// Sample period (s), default 0.005; the plan may have at most 60,000 samples.
+    /// Sample period (s), in (0, 1], default 0.005; the plan may have at most 60,000 samples.
     #[serde(default = "default_dt")]
     pub dt_s: f64,
     /// The generator (default `{"type": "lipm"}`).
     #[serde(default = "default_generator")]
     pub generator: GeneratorIn,
-    /// Gravity (m/s²), default 9.80665.
+    /// Gravity (m/s²), in (0, 100], default 9.80665.
     #[serde(default)]
     pub gravity_mps2: Option<f64>,
     /// Also compute joint trajectories by CoM IK (default: no).
@@ -658,12 +658,9 @@ fn prepare(req: &GaitPlanRequest) -> Result<(FootstepPlan, GaitSettings), Proble
         }
     };
     let gravity = req.gravity_mps2.unwrap_or(crate::STANDARD_GRAVITY);
-    let positive = [
-        ("/com_height_m", req.com_height_m),
-        ("/step_height_m", req.step_height_m),
-        ("/dt_s", req.dt_s),
-        ("/gravity_mps2", gravity),
-    ];
+    super::limits::SAMPLE_PERIOD.check("/dt_s", req.dt_s)?;
+    super::limits::GRAVITY.check("/gravity_mps2", gravity)?;
+    let positive = [("/com_height_m", req.com_height_m), ("/step_height_m", req.step_height_m)];
     for (pointer, v) in positive {
         let ok = v.is_finite() && (v > 0.0 || (pointer == "/step_height_m" && v == 0.0));
         if !ok {

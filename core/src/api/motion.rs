@@ -34,7 +34,7 @@ pub enum SupportIn {
 pub struct JointTrajectoryIn {
     /// The robot.
     pub robot: RobotRef,
-    /// Sample period (s).
+    /// Sample period (s), in (0, 1].
     pub dt_s: f64,
     /// Joint names: the columns of `q` (joints not named stay at 0).
     pub joints: Vec<String>,
@@ -202,9 +202,7 @@ fn from_trajectory(tr: &JointTrajectoryIn) -> Result<ResolvedMotion, Problem> {
             return Err(Problem::invalid(format!("/trajectory/{field}"), format!("{len} samples where q has {n}")));
         }
     }
-    if !(tr.dt_s.is_finite() && tr.dt_s > 0.0) {
-        return Err(Problem::invalid("/trajectory/dt_s", "must be a finite number > 0"));
-    }
+    super::limits::SAMPLE_PERIOD.check("/trajectory/dt_s", tr.dt_s)?;
     if let Some(k) = q.iter().position(|v| !v.is_finite()) {
         return Err(Problem::invalid(format!("/trajectory/q/{}", k / nq.max(1)), "must be finite numbers"));
     }

@@ -95,7 +95,7 @@ pub struct SizingRequest {
     /// Include the per-sample joint and actuator series (for plots), default true.
     #[serde(default)]
     pub series: Option<bool>,
-    /// Gravity (m/s², along −z), default 9.80665.
+    /// Gravity (m/s², along −z), in [0, 100], default 9.80665.
     #[serde(default)]
     pub gravity_mps2: Option<f64>,
     /// Contact settings of the inverse dynamics.
@@ -108,7 +108,7 @@ pub struct SizingRequest {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct JointLoadsIn {
-    /// Sample period (s).
+    /// Sample period (s), in (0, 1].
     pub dt_s: f64,
     /// Joint names: the columns of the arrays.
     pub joints: Vec<String>,
@@ -616,9 +616,7 @@ struct Given {
 /// Checks and flattens given loads.
 fn given(l: &JointLoadsIn) -> Result<Given, Problem> {
     let (n, nj) = (l.effort.len(), l.joints.len());
-    if !(l.dt_s.is_finite() && l.dt_s > 0.0) {
-        return Err(Problem::invalid("/loads/dt_s", "must be a finite number > 0"));
-    }
+    super::limits::SAMPLE_PERIOD.check("/loads/dt_s", l.dt_s)?;
     if nj == 0 {
         return Err(Problem::invalid("/loads/joints", "name at least one joint"));
     }

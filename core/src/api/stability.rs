@@ -2,6 +2,7 @@
 //! inside the support polygon, and by how much.
 
 use super::gait::{GaitPlanRequest, solve_request};
+use super::limits;
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
 use crate::stability::multibody_zmp::{MotionError, ZmpTrajectory, multibody_zmp_trajectory};
@@ -40,7 +41,7 @@ pub struct PointsIn {
     pub kind: PointKind,
     /// The points (world x–y, m): one, or a time series (at most 1,000,000).
     pub points_m: Vec<[f64; 2]>,
-    /// Sample period of the series (s), for the time spent outside; default 0.005.
+    /// Sample period of the series (s), in (0, 1], for the time spent outside; default 0.005.
     #[serde(default = "default_dt")]
     pub dt_s: f64,
     /// Support polygons (world x–y, m); each is replaced by its convex hull
@@ -197,9 +198,7 @@ fn check_points(p: PointsIn, required: Option<f64>) -> Result<ZmpCheckResponse, 
     if let Some(k) = p.points_m.iter().position(|q| !q.iter().all(|v| v.is_finite())) {
         return Err(Problem::invalid(format!("/points/points_m/{k}"), "must be finite numbers"));
     }
-    if !(p.dt_s.is_finite() && p.dt_s > 0.0) {
-        return Err(Problem::invalid("/points/dt_s", "must be a finite number > 0"));
-    }
+    limits::SAMPLE_PERIOD.check("/points/dt_s", p.dt_s)?;
     if p.polygons_m.is_empty() || p.polygons_m.len() > MAX_POLYGONS {
         return Err(Problem::invalid(
             "/points/polygons_m",
@@ -270,7 +269,7 @@ pub struct MultibodyZmpRequest {
     /// An explicit joint trajectory.
     #[serde(default)]
     pub trajectory: Option<Box<JointTrajectoryIn>>,
-    /// Gravity (m/s²), default 9.80665.
+    /// Gravity (m/s²), in (0, 100], default 9.80665.
     #[serde(default)]
     pub gravity_mps2: Option<f64>,
 }
@@ -320,10 +319,7 @@ fn multibody_out(t: ZmpTrajectory, dt: f64, planned: Option<Vec<[f64; 2]>>) -> M
 
 /// The ZMP of the full multibody motion of a plan or a joint trajectory.
 pub fn multibody_zmp(req: MultibodyZmpRequest) -> Result<MultibodyZmpResponse, Problem> {
-    let gravity = req.gravity_mps2.unwrap_or(crate::STANDARD_GRAVITY);
-    if !(gravity.is_finite() && gravity > 0.0) {
-        return Err(Problem::invalid("/gravity_mps2", "must be a finite number > 0"));
-    }
+    let gravity = limits::GRAVITY.check("/gravity_mps2", req.gravity_mps2.unwrap_or(crate::STANDARD_GRAVITY))?;
     let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref())?;
     let compare = m.planned_zmp.clone().unwrap_or_else(|| vec![[0.0; 2]; m.samples()]);
     let t = multibody_zmp_trajectory(&m.model, &m.sampled(), &compare, gravity).map_err(|e| {
