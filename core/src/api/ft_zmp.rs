@@ -326,7 +326,7 @@ const WRENCH_COLUMNS: [&str; 6] = ["fx_n", "fy_n", "fz_n", "mx_nm", "my_nm", "mz
 const POSE_COLUMNS: [&str; 3] = ["x_m", "y_m", "yaw_rad"];
 
 /// Computes CoPs and the ZMP from CSV: a header line, then one row per
-/// sample. Columns (any order, names as below, unknown ones are an error):
+/// sample. Columns (any order, names as below, each once; unknown ones are an error):
 /// `t_s` (optional; its first step sets dt), `left_fx_n … left_mz_nm` and
 /// `right_fx_n … right_mz_nm` (a foot without its six columns is unloaded),
 /// and optionally `left_x_m, left_y_m, left_yaw_rad` (and right) for sole
@@ -345,6 +345,13 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery) -> Result<FtZmpResponse, Proble
                 name.strip_prefix(p).is_some_and(|rest| WRENCH_COLUMNS.contains(&rest) || POSE_COLUMNS.contains(&rest))
             })
     };
+    if let Some((i, twice)) = names.iter().enumerate().find(|(i, n)| names[..*i].contains(n)) {
+        let first = names.iter().position(|n| n == twice).unwrap_or(i) + 1;
+        return Err(csv_error(
+            header_line + 1,
+            format!("column '{twice}' appears twice (columns {first} and {}); give each column once", i + 1),
+        ));
+    }
     if let Some(bad) = names.iter().find(|n| !known(n)) {
         return Err(csv_error(
             header_line + 1,

@@ -6,7 +6,7 @@ use super::limits;
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
 use crate::stability::multibody_zmp::{MotionError, ZmpTrajectory, multibody_zmp_trajectory};
-use crate::stability::polygon::convex_hull;
+use crate::stability::polygon::{GEOMETRY_TOLERANCE, convex_hull, signed_area};
 use crate::stability::zmp_check::{SeriesCheck, check_series};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
@@ -44,8 +44,9 @@ pub struct PointsIn {
     /// Sample period of the series (s), in (0, 1], for the time spent outside; default 0.005.
     #[serde(default = "default_dt")]
     pub dt_s: f64,
-    /// Support polygons (world x–y, m); each is replaced by its convex hull
-    /// (so any vertex order, and non-convex outlines, are accepted).
+    /// Support polygons (world x–y, m), each of 3 to 256 vertices spanning
+    /// a positive area; each is replaced by its convex hull (so any vertex
+    /// order, and non-convex outlines, are accepted).
     pub polygons_m: Vec<Vec<[f64; 2]>>,
     /// Index into `polygons_m` per point; may be omitted when there is one polygon.
     #[serde(default)]
@@ -208,13 +209,23 @@ fn check_points(p: PointsIn, required: Option<f64>) -> Result<ZmpCheckResponse, 
     let mut polygons = Vec::with_capacity(p.polygons_m.len());
     for (i, poly) in p.polygons_m.iter().enumerate() {
         let at = format!("/points/polygons_m/{i}");
-        if poly.is_empty() || poly.len() > MAX_VERTICES {
-            return Err(Problem::invalid(at, format!("{} vertices; give 1 to {MAX_VERTICES}", poly.len())));
+        if poly.len() < 3 || poly.len() > MAX_VERTICES {
+            return Err(Problem::invalid(
+                at,
+                format!("{} vertices; a support polygon needs 3 to {MAX_VERTICES}", poly.len()),
+            ));
         }
         if let Some(j) = poly.iter().position(|q| !q.iter().all(|v| v.is_finite())) {
             return Err(Problem::invalid(format!("{at}/{j}"), "must be finite numbers"));
         }
-        polygons.push(convex_hull(&to_points(poly)));
+        let hull = convex_hull(&to_points(poly));
+        if hull.len() < 3 || signed_area(&hull) <= GEOMETRY_TOLERANCE {
+            return Err(Problem::invalid(
+                at,
+                "the vertices are collinear (or coincide): a support polygon needs a positive area",
+            ));
+        }
+        polygons.push(hull);
     }
     let of_sample = match p.polygon_of_sample {
         Some(v) => {
