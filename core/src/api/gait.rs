@@ -737,15 +737,14 @@ fn gait_problem(e: GaitError, req: &GaitPlanRequest) -> Problem {
                 (None, Some(k)) => format!("/footsteps/steps/{k}/liftoff_s"),
                 (None, None) => "/footsteps/end_s".to_string(),
             };
-            Problem::invalid(
-                pointer,
-                format!(
-                    "the {what}{} lasts less than the {} sample(s) it needs at dt = {} s",
-                    step.map_or(String::new(), |k| format!(" of step {k}")),
-                    if what.starts_with("initial") || what.starts_with("final") { 4 } else { 1 },
-                    req.dt_s
-                ),
-            )
+            let message = format!(
+                "the {what}{} lasts less than the {} sample(s) it needs at dt = {} s",
+                step.map_or(String::new(), |k| format!(" of step {k}")),
+                if what.starts_with("initial") || what.starts_with("final") { 4 } else { 1 },
+                req.dt_s
+            );
+            // Either the phase is too short or the sample period too long.
+            many([(pointer, message.clone()), ("/dt_s".to_string(), message)].into_iter())
         }
         GaitError::ComHeight { requested, max } => Problem::invalid(
             "/com_height_m",
@@ -768,6 +767,13 @@ fn gait_problem(e: GaitError, req: &GaitPlanRequest) -> Problem {
             };
             Problem::invalid(format!("/generator/{field}"), format!("{value} is invalid: {requirement}"))
         }
+        GaitError::Preview(PreviewError::HorizonTooLong { samples, max }) => Problem::invalid(
+            "/generator/preview_horizon_s",
+            format!(
+                "the horizon is {samples} samples at dt = {} s; at most {max} are allowed (shorten it or increase dt_s)",
+                req.dt_s
+            ),
+        ),
         GaitError::Preview(other) => {
             Problem::field(ProblemKind::Infeasible, "/generator", format!("preview control failed: {other}"))
         }
