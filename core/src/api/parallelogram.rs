@@ -17,6 +17,7 @@ use super::json;
 use super::model::SideName;
 use super::problem::{FieldError, Problem, ProblemKind};
 use super::sizing::{JointLoadsIn, JointSizingIn, SizingRequest, SizingResponse, size_actuators};
+use crate::parallelogram::error::within;
 use crate::parallelogram::gait::{GaitParams, GaitSample, gait};
 use crate::parallelogram::loads::{Contact, Efforts, loads};
 use crate::parallelogram::model::PRESET_BASE_HEIGHT_M;
@@ -220,14 +221,50 @@ fn problem(e: ParallelogramError, pointer: &dyn Fn(Quantity) -> Option<&'static 
                 None => Problem::new(ProblemKind::InvalidRequest, e.to_string()),
             }
         }
-        ParallelogramError::Unreachable { quantity, .. } => match pointer(*quantity) {
-            Some(at) => Problem::field(ProblemKind::Infeasible, at, e.to_string()),
-            None => Problem::new(ProblemKind::Infeasible, e.to_string()),
-        },
-        ParallelogramError::Limit { .. }
+        ParallelogramError::Unreachable { .. }
+        | ParallelogramError::Limit { .. }
         | ParallelogramError::AtSample { .. }
-        | ParallelogramError::NotConverged { .. } => Problem::new(ProblemKind::Infeasible, e.to_string()),
+        | ParallelogramError::NotConverged { .. } => {
+            let mut p = Problem::new(ProblemKind::Infeasible, e.to_string());
+            p.errors = infeasible_pointers(&e, pointer)
+                .into_iter()
+                .map(|at| FieldError { pointer: at.into(), message: e.to_string() })
+                .collect();
+            p
+        }
     }
+}
+
+/// The request fields that make `e` infeasible: the quantity's own field
+/// if it is an input, else the inputs it follows from (eqs 43, 45, 48: α
+/// from the CoG's target x_T, β from x_P, v_L from v_Z, v_P from v_Z and
+/// y_P; the exact CoG solve from x_T); `""` (the whole request) if none is
+/// a field of this operation.
+fn infeasible_pointers(
+    e: &ParallelogramError,
+    pointer: &dyn Fn(Quantity) -> Option<&'static str>,
+) -> Vec<&'static str> {
+    let quantity = match e {
+        ParallelogramError::AtSample { error, .. } => return infeasible_pointers(error, pointer),
+        ParallelogramError::NonFinite { quantity }
+        | ParallelogramError::OutOfRange { quantity, .. }
+        | ParallelogramError::Limit { quantity, .. }
+        | ParallelogramError::Unreachable { quantity, .. } => *quantity,
+        ParallelogramError::NotConverged { .. } => Quantity::XT,
+        ParallelogramError::InvalidModel { .. } => return vec![""],
+    };
+    let causes: &[Quantity] = match quantity {
+        Quantity::Alpha => &[Quantity::XT],
+        Quantity::Beta => &[Quantity::XP],
+        Quantity::VL => &[Quantity::VZ],
+        Quantity::VP => &[Quantity::YP, Quantity::VZ],
+        _ => &[],
+    };
+    let found: Vec<&'static str> = match pointer(quantity) {
+        Some(at) => vec![at],
+        None => causes.iter().filter_map(|&c| pointer(c)).collect(),
+    };
+    if found.is_empty() { vec![""] } else { found }
 }
 
 /// `two_pass` (seed 000 §6.2) or `exact`.
@@ -512,6 +549,22 @@ pub fn parallelogram_configuration(req: ConfigurationRequest) -> Result<Configur
         slope: req.slope_rad,
         support,
     };
+    // x_P = l (sin β − sin α) with α and β in the angle range: a foot
+    // beyond that is out of reach whatever the CoG (checked here: the
+    // solver would first find the CoG's target x_T unreachable for it).
+    let p = model.params();
+    let reach = p.dimensions.l * (p.angle_range[1].sin() - p.angle_range[0].sin());
+    if req.x_p_m.abs() > reach {
+        return Err(Problem::field(
+            ProblemKind::Infeasible,
+            "/x_p_m",
+            format!(
+                "x_P = {} m cannot be reached: with the legs within their angle range it must be within [{}, {reach}] m",
+                super::limits::short(req.x_p_m),
+                -reach
+            ),
+        ));
+    }
     let c = configuration(&model, &input, req.method.into()).map_err(|e| problem(e, &configuration_pointer))?;
     Ok(configuration_out(&model, &c, req.method, contact_of(req.y_p_m, support)))
 }
@@ -527,7 +580,8 @@ pub struct ParallelogramForwardRequest {
     /// The robot; default the preset.
     #[serde(default)]
     pub model: Option<ParallelogramModelIn>,
-    /// α, β, v_L, v_P (any finite values; those outside the model's ranges are warned about).
+    /// α, β, v_L, v_P, within the model's ranges (`angle_range_rad` for
+    /// α and β, `stroke_range_m` for v_L and v_P).
     pub coordinates: CoordinatesWire,
     /// The slope (rad), > 0 uphill, |slope| < π/2; default 0.
     #[serde(default)]
@@ -548,7 +602,8 @@ pub struct ParallelogramForwardResponse {
     pub cog_projection_m: f64,
     /// The total mass (kg).
     pub total_mass_kg: f64,
-    /// Coordinates outside the model's ranges.
+    /// Things to know (none at present: coordinates outside the model's
+    /// ranges are refused).
     pub warnings: Vec<Warning>,
     /// Names of the pose's points.
     #[serde(flatten)]
@@ -570,23 +625,19 @@ pub fn parallelogram_forward(req: ParallelogramForwardRequest) -> Result<Paralle
             _ => return None,
         })
     };
-    let pose = forward(&model, q, req.slope_rad).map_err(|e| problem(e, &pointer))?;
     let p = model.params();
-    let mut warnings = Vec::new();
-    for (value, range, field, name) in [
-        (q.alpha, p.angle_range, "alpha_rad", "α"),
-        (q.beta, p.angle_range, "beta_rad", "β"),
-        (q.v_l, p.stroke_range, "v_l_m", "v_L"),
-        (q.v_p, p.stroke_range, "v_p_m", "v_P"),
+    // The actuators cannot leave their ranges (the servos' angle, the
+    // linear actuators' stroke): a pose beyond them is no pose of the robot.
+    for (value, range, quantity) in [
+        (q.alpha, p.angle_range, Quantity::Alpha),
+        (q.beta, p.angle_range, Quantity::Beta),
+        (q.v_l, p.stroke_range, Quantity::VL),
+        (q.v_p, p.stroke_range, Quantity::VP),
     ] {
-        if value < range[0] || value > range[1] {
-            warnings.push(Warning::at(
-                "outside_range",
-                format!("/coordinates/{field}"),
-                format!("{name} = {value} is outside the model's range [{}, {}]", range[0], range[1]),
-            ));
-        }
+        within(value, range, quantity).map_err(|e| Problem::invalid(pointer(quantity).unwrap_or(""), e.to_string()))?;
     }
+    let pose = forward(&model, q, req.slope_rad).map_err(|e| problem(e, &pointer))?;
+    let warnings = Vec::new();
     let sole = pose.ground.joint(Joint::RightSole);
     Ok(ParallelogramForwardResponse {
         pose: (&pose).into(),
@@ -656,13 +707,13 @@ pub struct ParallelogramGaitRequest {
     /// Durations of Fig. 10's phases 1–6 (s): 1 and 6 ≥ 0, 2–5 > 0; default [1, 2, 2, 2, 2, 2].
     #[serde(default)]
     pub phase_durations_s: Option<[f64; 6]>,
-    /// Sample period (s), > 0, at most 100,000 samples; default 0.02.
+    /// Sample period (s), in (0, 1], at most 100,000 samples; default 0.02.
     #[serde(default)]
     pub dt_s: Option<f64>,
     /// `two_pass` (default) or `exact`.
     #[serde(default)]
     pub method: Option<MethodName>,
-    /// μ to check the friction the feet need against; default 0.8 (seed 000 §7.2).
+    /// μ to check the friction the feet need against, in (0, 10]; default 0.8 (seed 000 §7.2).
     #[serde(default)]
     pub friction_coefficient: Option<f64>,
     /// The actuators to size against; default the paper's.
@@ -823,13 +874,17 @@ fn gait_pointer(q: Quantity) -> Option<&'static str> {
         Quantity::Steps => "/steps",
         Quantity::PhaseDuration => "/phase_durations_s",
         Quantity::Dt => "/dt_s",
+        // The configuration inputs a gait's samples set: the base height,
+        // the swing foot's lift and advance, the CoG over the stance foot.
+        Quantity::VZ => "/base_height_m",
+        Quantity::YP => "/step_height_m",
+        Quantity::XP | Quantity::XT => "/step_length_m",
         _ => return None,
     })
 }
 
 fn positive_mu(mu: Option<f64>, at: &str) -> Result<f64, Problem> {
-    let mu = mu.unwrap_or(RUBBER_ON_DRY_CONCRETE);
-    if mu.is_finite() && mu > 0.0 { Ok(mu) } else { Err(Problem::invalid(at, "must be a finite number > 0")) }
+    super::limits::FRICTION.check(at, mu.unwrap_or(RUBBER_ON_DRY_CONCRETE))
 }
 
 /// One actuator's series to size.
@@ -905,6 +960,7 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest) -> Result<Parallelogram
         method: req.method.map_or(d.method, Into::into),
     };
     let mu = positive_mu(req.friction_coefficient, "/friction_coefficient")?;
+    super::limits::SAMPLE_PERIOD.check("/dt_s", params.dt)?;
     let g = gait(&model, &params).map_err(|e| problem(e, &gait_pointer))?;
     let s = &g.samples;
     let pts = |f: &dyn Fn(&GaitSample) -> SagittalPoint| s.iter().map(f).map(|p| [p.x, p.z]).collect::<Vec<[f64; 2]>>();
@@ -1086,7 +1142,7 @@ pub struct ParallelogramTurnRequest {
     /// The profile; default quintic.
     #[serde(default)]
     pub profile: Option<TurnProfileIn>,
-    /// Sample period (s), at most 100,000 samples; default 0.01.
+    /// Sample period (s), in (0, 1], at most 100,000 samples; default 0.01.
     #[serde(default)]
     pub dt_s: Option<f64>,
     /// The base above the stance sole's plane (m); default 0.09.
@@ -1110,7 +1166,7 @@ pub struct ParallelogramTurnRequest {
     /// The pad's radius (m), for its grip; default 0.02.
     #[serde(default)]
     pub pad_radius_m: Option<f64>,
-    /// μ between pad and ground; default 0.8 (seed 000 §7.2).
+    /// μ between pad and ground, in (0, 10]; default 0.8 (seed 000 §7.2).
     #[serde(default)]
     pub friction_coefficient: Option<f64>,
     /// A yaw inertia about the pad axis (kg·m²) to use instead of the computed lower bound (a CAD value).
@@ -1191,6 +1247,9 @@ fn turn_pointer(q: Quantity) -> Option<&'static str> {
         Quantity::PadRadius => "/pad_radius_m",
         Quantity::Friction => "/friction_coefficient",
         Quantity::YawInertia => "/yaw_inertia_kg_m2",
+        // The stance pose's inputs.
+        Quantity::VZ => "/base_height_m",
+        Quantity::YP => "/lift_m",
         _ => return None,
     })
 }
@@ -1218,6 +1277,8 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest) -> Result<Parallelogram
         friction_coefficient: req.friction_coefficient.unwrap_or(d.friction_coefficient),
         yaw_inertia: req.yaw_inertia_kg_m2,
     };
+    super::limits::SAMPLE_PERIOD.check("/dt_s", params.dt)?;
+    positive_mu(Some(params.friction_coefficient), "/friction_coefficient")?;
     let t = turn(&model, &params).map_err(|e| problem(e, &turn_pointer))?;
     let s = &t.samples;
     let torque: Vec<f64> = s.iter().map(|x| x.torque).collect();
