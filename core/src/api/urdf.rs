@@ -66,6 +66,8 @@ pub fn import_urdf(req: UrdfImportRequest) -> Result<UrdfImportResponse, Problem
             format!("{} bytes of URDF; at most {MAX_URDF_BYTES} are accepted", req.urdf.len()),
         ));
     }
+    // The text's caps first (import repeats this scan before parsing).
+    crate::model::urdf::scan(&req.urdf).map_err(urdf_problem)?;
     check_feet(&req.feet)?;
     let mut feet = Vec::with_capacity(req.feet.len());
     for (i, f) in req.feet.iter().enumerate() {
@@ -85,7 +87,16 @@ pub fn import_urdf(req: UrdfImportRequest) -> Result<UrdfImportResponse, Problem
         };
         feet.push(UrdfFoot { side: f.side.into(), link: f.link.clone(), sole });
     }
-    let (model, warnings) = import(&req.urdf, &feet, req.name.as_deref()).map_err(|e| match e {
+    let (model, warnings) = import(&req.urdf, &feet, req.name.as_deref()).map_err(urdf_problem)?;
+    Ok(UrdfImportResponse {
+        model: RobotModel::from_model(&model),
+        warnings: warnings.into_iter().map(|m| Warning::general("urdf_import", m)).collect(),
+    })
+}
+
+/// An import error as a problem.
+fn urdf_problem(e: UrdfError) -> Problem {
+    match e {
         UrdfError::Parse(m) => Problem::field(ProblemKind::InvalidUrdf, "/urdf", format!("URDF does not parse: {m}")),
         UrdfError::Unsupported(m) | UrdfError::TooLarge(m) => Problem::field(ProblemKind::InvalidUrdf, "/urdf", m),
         UrdfError::Foot { index, field, message } => Problem::invalid(format!("/feet/{index}/{field}"), message),
@@ -106,11 +117,7 @@ pub fn import_urdf(req: UrdfImportRequest) -> Result<UrdfImportResponse, Problem
             }
             p
         }
-    })?;
-    Ok(UrdfImportResponse {
-        model: RobotModel::from_model(&model),
-        warnings: warnings.into_iter().map(|m| Warning::general("urdf_import", m)).collect(),
-    })
+    }
 }
 
 /// Two feet, one per side, with soles within the vertex cap: checked on
