@@ -29,6 +29,8 @@ fn loads() -> Value {
 fn every_actuator_rejection_points_at_its_field_on_all_three_paths() {
     let mut short_support = standing(4);
     short_support["support"] = json!(["left"]);
+    let mut huge_dt = standing(4);
+    huge_dt["dt_s"] = json!(1e308);
     let cases: Vec<Rejection> = vec![
         ("inverse: nothing", "inverse_dynamics", json!({}), "/plan"),
         ("inverse: both", "inverse_dynamics", json!({"plan": walk(), "trajectory": standing(4)}), "/trajectory"),
@@ -57,6 +59,59 @@ fn every_actuator_rejection_points_at_its_field_on_all_three_paths() {
             "evaluate_drive",
             json!({"drive": {"type": "gear", "ratio": 0.0}, "range": [0.0, 1.0]}),
             "/drive/ratio",
+        ),
+        // Issue 10: gravity 1e308 was reported inside the response; an
+        // array stood for the contact settings; the paths into the
+        // internally tagged drive and the inline actuator were lost.
+        ("inverse: huge gravity", "inverse_dynamics", json!({"plan": walk(), "gravity_mps2": 1e308}), "/gravity_mps2"),
+        ("inverse: contact an array", "inverse_dynamics", json!({"plan": walk(), "contact": [null, null]}), "/contact"),
+        (
+            "inverse: friction of 100",
+            "inverse_dynamics",
+            json!({"plan": walk(), "contact": {"friction": 100.0}}),
+            "/contact/friction",
+        ),
+        ("inverse: dt of 1e308", "inverse_dynamics", json!({"trajectory": huge_dt}), "/trajectory/dt_s"),
+        (
+            "drive: a string ratio",
+            "evaluate_drive",
+            json!({"drive": {"type": "gear", "ratio": "ten"}, "range": [0.0, 1.0]}),
+            "/drive/ratio",
+        ),
+        (
+            "drive: a linear link's geometry wrong inside",
+            "evaluate_drive",
+            json!({"drive": {"type": "linear_link", "geometry": {"type": "revolute", "parent_point_m": [0.0, 0.1, 0.2],
+                   "child_point_m": [0.1, 0.0], "retracted_length_m": 0.1}}}),
+            "/drive/geometry/parent_point_m",
+        ),
+        (
+            "drive: an array for the drive",
+            "evaluate_drive",
+            json!({"drive": ["gear", 10.0], "range": [0.0, 1.0]}),
+            "/drive",
+        ),
+        (
+            "size: a string in an inline actuator's rating",
+            "size_actuators",
+            json!({"loads": {"dt_s": 0.01, "joints": ["a", "b"], "effort": [[0.5, 0.5]]},
+                   "joints": [{"joints": ["a"], "actuator": "hitec_hs645mg"},
+                              {"joints": ["b"], "actuator": {"kind": "rotary_servo", "id": "x", "name": "x",
+                               "ratings": [{"supply_v": 6.0, "stall_torque_nm": 1.0, "no_load_speed_radps": "fast"}]}}]}),
+            "/joints/1/actuator/ratings/0/no_load_speed_radps",
+        ),
+        (
+            "size: an array for an inline actuator's rating",
+            "size_actuators",
+            json!({"loads": loads(), "joints": [{"joints": ["ankle"], "actuator": {"kind": "rotary_servo", "id": "x", "name": "x",
+                "ratings": [[6.0, 1.0]]}}]}),
+            "/joints/0/actuator/ratings/0",
+        ),
+        (
+            "size: dt of 1e308",
+            "size_actuators",
+            json!({"loads": {"dt_s": 1e308, "joints": ["ankle"], "effort": [[0.5]]}}),
+            "/loads/dt_s",
         ),
         ("drive: no range", "evaluate_drive", json!({"drive": {"type": "direct"}}), "/range"),
         (

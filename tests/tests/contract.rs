@@ -263,6 +263,65 @@ fn client_mistakes_get_the_right_4xx_problem_with_a_pointer() {
     );
 }
 
+/// Every JSON pointer below `at` in `v` whose value satisfies `keep`.
+fn pointers(v: &Value, at: &str, keep: &dyn Fn(&Value) -> bool, out: &mut Vec<String>) {
+    if keep(v) && !at.is_empty() {
+        out.push(at.to_string());
+    }
+    match v {
+        Value::Object(m) => m.iter().for_each(|(k, x)| pointers(x, &format!("{at}/{k}"), keep, out)),
+        Value::Array(a) => a.iter().enumerate().for_each(|(i, x)| pointers(x, &format!("{at}/{i}"), keep, out)),
+        _ => {}
+    }
+}
+
+/// Issue 10: valid JSON of the wrong shape was called malformed (a 400
+/// "trailing characters" for a fixed-size array one too long, "expected
+/// value" for an enum given `{}`), and an array was taken for an object.
+/// Every spec example is mangled both ways, one place at a time: an array
+/// where an object belongs is a 422 at that place; a number appended to a
+/// short array of numbers is never a 400.
+#[test]
+fn wrong_shapes_in_every_spec_example_are_422s_at_the_field_never_400s() {
+    let spec = spec();
+    let server = TestServer::start(Config::default());
+    let mut mangled = 0;
+    for (path, item) in spec["paths"].as_object().unwrap() {
+        let Some(op) = item.get("post") else { continue };
+        let (url, Some(example)) = example_request(&spec, path, op) else { continue };
+        let send =
+            |body: &Value| server.send("POST", &url, Some("application/json"), serde_json::to_vec(body).unwrap());
+        let expect_422_at = |body: &Value, pointer: &str| {
+            check_problem(&spec, ("POST", &url), send(body), 422, "invalid_request", Some(pointer));
+        };
+        expect_422_at(&json!([example.clone()]), "");
+        let mut objects = Vec::new();
+        pointers(&example, "", &|v| v.is_object(), &mut objects);
+        for at in objects {
+            let mut body = example.clone();
+            let object = body.pointer_mut(&at).unwrap();
+            *object = Value::Array(object.as_object().unwrap().values().cloned().collect());
+            expect_422_at(&body, &at);
+            mangled += 1;
+        }
+        let mut short = Vec::new();
+        pointers(
+            &example,
+            "",
+            &|v| v.as_array().is_some_and(|a| (2..=3).contains(&a.len()) && a.iter().all(Value::is_number)),
+            &mut short,
+        );
+        for at in short {
+            let mut body = example.clone();
+            body.pointer_mut(&at).unwrap().as_array_mut().unwrap().push(json!(0.0));
+            let (status, _, text) = send(&body);
+            assert!(status != 400 && status < 500, "POST {url} with {at} one longer: {status} {text}");
+            mangled += 1;
+        }
+    }
+    assert!(mangled > 50, "{mangled} mangled requests");
+}
+
 /// A solve that outlasts the server's budget is a 503 problem (never a
 /// 500, never a hang), and cheap GETs still answer. The slow solve is the
 /// import of a 250-link URDF (tens of milliseconds) against a 1 ms budget.

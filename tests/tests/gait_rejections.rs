@@ -96,6 +96,27 @@ fn every_gait_rejection_points_at_its_field_on_all_three_paths() {
             request(|r| r["generator"] = json!({"type": "preview_control", "preview_horizon_s": -1.0})),
             "/generator/preview_horizon_s",
         ),
+        // Issue 10: these pointed at /walk/initial_double_support_s and /generator.
+        ("a huge dt", request(|r| r["dt_s"] = json!(1e308)), "/dt_s"),
+        ("dt above a second", request(|r| r["dt_s"] = json!(1.5)), "/dt_s"),
+        ("a phase shorter than dt names dt too", request(|r| r["dt_s"] = json!(0.3)), "/dt_s"),
+        (
+            "a preview horizon of 1e6 s",
+            request(|r| r["generator"] = json!({"type": "preview_control", "preview_horizon_s": 1e6})),
+            "/generator/preview_horizon_s",
+        ),
+        ("a huge gravity", request(|r| r["gravity_mps2"] = json!(1e308)), "/gravity_mps2"),
+        (
+            "a string inside the generator",
+            request(|r| r["generator"] = json!({"type": "zmp_qp", "margin_m": "wide"})),
+            "/generator/margin_m",
+        ),
+        (
+            "an array for the generator",
+            request(|r| r["generator"] = json!(["preview_control", 1.6, 1.0, 1e-6])),
+            "/generator",
+        ),
+        ("an array for the walk", request(|r| r["walk"] = json!([4, 0.2, 0.24, 0.8, 0.2])), "/walk"),
     ];
     let mut cases: Vec<Rejection> =
         cases.into_iter().map(|(name, arg, pointer)| (name, "gait_plan", arg, pointer)).collect();

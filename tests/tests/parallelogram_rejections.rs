@@ -174,6 +174,63 @@ fn every_parallelogram_rejection_points_at_its_field_on_all_three_paths() {
         ("turn: unknown servo", "parallelogram_turn", json!({"actuator": "hitec_hs1"}), "/actuator"),
         ("turn: safety factor below 1", "parallelogram_turn", json!({"safety_factor": 0.9}), "/safety_factor"),
         ("turn: slope vertical", "parallelogram_turn", json!({"slope_rad": 1.6}), "/slope_rad"),
+        // Issue 10: accepted (forward outside the stroke, an array for the
+        // request, friction no sole has), pointed at the wrong field
+        // (x_P at /x_t_m), or infeasible with no field at all.
+        (
+            "forward: v_L outside the stroke",
+            "parallelogram_forward",
+            json!({"coordinates": {"alpha_rad": 0.0, "beta_rad": 0.0, "v_l_m": -10.0, "v_p_m": 0.05}}),
+            "/coordinates/v_l_m",
+        ),
+        (
+            "forward: β outside the servo's range",
+            "parallelogram_forward",
+            json!({"coordinates": {"alpha_rad": 0.0, "beta_rad": -1.2, "v_l_m": 0.05, "v_p_m": 0.05}}),
+            "/coordinates/beta_rad",
+        ),
+        (
+            "forward: coordinates an array",
+            "parallelogram_forward",
+            json!({"coordinates": [0.0, 0.0, 0.05, 0.05]}),
+            "/coordinates",
+        ),
+        ("turn: an array of nulls", "parallelogram_turn", json!([null, null]), ""),
+        ("turn: profile an array", "parallelogram_turn", json!({"profile": ["trapezoid", 0.1]}), "/profile"),
+        (
+            "turn: a string ramp",
+            "parallelogram_turn",
+            json!({"profile": {"type": "trapezoid", "ramp_s": "slow"}}),
+            "/profile/ramp_s",
+        ),
+        (
+            "turn: friction of 100",
+            "parallelogram_turn",
+            json!({"friction_coefficient": 100.0}),
+            "/friction_coefficient",
+        ),
+        ("turn: dt above a second", "parallelogram_turn", json!({"dt_s": 1.5}), "/dt_s"),
+        ("gait: dt above a second", "parallelogram_gait", gait("dt_s", json!(1.5)), "/dt_s"),
+        (
+            "configuration: x_P of 1e308",
+            "parallelogram_configuration",
+            with(configuration(), "x_p_m", json!(1e308)),
+            "/x_p_m",
+        ),
+        (
+            "configuration: base too high for the left stroke",
+            "parallelogram_configuration",
+            with(configuration(), "v_z_m", json!(0.5)),
+            "/v_z_m",
+        ),
+        (
+            "configuration: right foot lifted beyond its stroke",
+            "parallelogram_configuration",
+            with(configuration(), "y_p_m", json!(0.08)),
+            "/y_p_m",
+        ),
+        ("gait: base too high", "parallelogram_gait", gait("base_height_m", json!(0.2)), "/base_height_m"),
+        ("gait: step too long", "parallelogram_gait", gait("step_length_m", json!(0.3)), "/step_length_m"),
     ];
     assert_rejections(&cases);
 }
@@ -187,4 +244,6 @@ fn infeasible_gait_names_the_step_phase_and_coordinate() {
     let detail = answer.body["detail"].as_str().unwrap();
     assert!(detail.starts_with("step 1, phase "), "{detail}");
     assert!(detail.contains("outside its range") || detail.contains("cannot be reached"), "{detail}");
+    // Issue 10: infeasible problems had no field; this one is the step length's.
+    assert_eq!(answer.body["errors"][0]["pointer"], "/step_length_m", "{}", answer.body);
 }

@@ -82,6 +82,65 @@ fn every_stability_rejection_points_at_its_field_on_all_three_paths() {
             "/setup/mu",
         ),
         ("ft-zmp CSV: unknown column", "ft_zmp_csv", json!({"csv": "t_s,left_fz\n0,1\n", "query": {}}), ""),
+        // Issue 10: a duplicated column, a zero-area polygon, gravity 1e308
+        // (its error pointed into the response) and friction or sample
+        // periods no robot meets were accepted.
+        (
+            "ft-zmp CSV: a column twice",
+            "ft_zmp_csv",
+            json!({"csv": "left_fx_n,left_fy_n,left_fz_n,left_mx_nm,left_my_nm,left_mz_nm,left_fz_n\n0,0,10,0,0,0,10\n", "query": {}}),
+            "",
+        ),
+        (
+            "ft-zmp: friction of 100",
+            "ft_zmp",
+            json!({"setup": {"mu": 100.0}, "readings": [{"left": {"force_n": [0.0, 0.0, 10.0], "torque_nm": [0.0, 0.0, 0.0]}}]}),
+            "/setup/mu",
+        ),
+        (
+            "ft-zmp: dt of 1e308",
+            "ft_zmp",
+            json!({"setup": {"dt_s": 1e308}, "readings": [{"left": {"force_n": [0.0, 0.0, 10.0], "torque_nm": [0.0, 0.0, 0.0]}}]}),
+            "/setup/dt_s",
+        ),
+        (
+            "ft-zmp: an array for a reading",
+            "ft_zmp",
+            json!({"readings": [[{"force_n": [0.0, 0.0, 10.0], "torque_nm": [0.0, 0.0, 0.0]}, null]]}),
+            "/readings/0",
+        ),
+        (
+            "ft-zmp: a force of four numbers",
+            "ft_zmp",
+            json!({"readings": [{"left": {"force_n": [0.0, 0.0, 10.0, 1.0], "torque_nm": [0.0, 0.0, 0.0]}}]}),
+            "/readings/0/left/force_n",
+        ),
+        (
+            "zmp-check: a two-vertex polygon",
+            "zmp_check",
+            json!({"points": {"points_m": [[0.0, 0.0]], "polygons_m": [[[0.0, 0.0], [1.0, 0.0]]]}}),
+            "/points/polygons_m/0",
+        ),
+        (
+            "zmp-check: three collinear vertices",
+            "zmp_check",
+            json!({"points": {"points_m": [[0.0, 0.0]], "polygons_m": [rect(), [[0.0, 0.0], [1.0, 0.0], [2.0, 0.0]]],
+                   "polygon_of_sample": [1]}}),
+            "/points/polygons_m/1",
+        ),
+        (
+            "zmp-check: dt of 1e308",
+            "zmp_check",
+            json!({"points": {"points_m": [[0.0, 0.0], [0.1, 0.0]], "dt_s": 1e308, "polygons_m": [rect()]}}),
+            "/points/dt_s",
+        ),
+        ("multibody: huge gravity", "multibody_zmp", json!({"plan": walk(), "gravity_mps2": 1e308}), "/gravity_mps2"),
+        (
+            "static: friction of 100",
+            "static_check",
+            json!({"cog_m": [0.0, 0.0, 0.3], "support_polygon_m": rect(), "slope_rad": 0.1, "mu": 100.0}),
+            "/mu",
+        ),
         (
             "static: vertical slope",
             "static_check",
