@@ -6,8 +6,8 @@ use crate::{Config, routes};
 use gaitlab_core::api::Problem;
 use gaitlab_core::api::drives::{MAX_CURVE_SAMPLES, MAX_GRID_SAMPLES};
 use gaitlab_core::api::limits::{
-    MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES, MAX_URDF_BYTES, MAX_URDF_DEPTH, MAX_URDF_ELEMENTS,
-    MAX_URDF_JOINTS, MAX_URDF_LINKS,
+    MAX_FRAMES, MAX_FRICTION_COEFFICIENT, MAX_GRAVITY_MPS2, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES,
+    MAX_SAMPLE_PERIOD_S, MAX_URDF_BYTES, MAX_URDF_DEPTH, MAX_URDF_ELEMENTS, MAX_URDF_JOINTS, MAX_URDF_LINKS,
 };
 use gaitlab_core::api::motion::MAX_TRAJECTORY_SAMPLES;
 use gaitlab_core::parallelogram::gait::{MAX_GAIT_SAMPLES, MAX_GAIT_STEPS};
@@ -62,7 +62,9 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          {MAX_URDF_ELEMENTS} elements, ≤ {MAX_URDF_LINKS} `<link>` and ≤ {MAX_URDF_JOINTS} `<joint>` elements (links \
          merged through fixed joints become frames), and the imported model within the model limits. Explicit joint trajectories ≤ {MAX_TRAJECTORY_SAMPLES} \
          samples; drive curves ≤ {MAX_CURVE_SAMPLES} samples, ankle grids ≤ {MAX_GRID_SAMPLES}² poses; \
-         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples.",
+         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples. \
+         Physical constants a request may set: gravity ≤ {MAX_GRAVITY_MPS2} m/s², friction coefficients in (0, \
+         {MAX_FRICTION_COEFFICIENT}], sample periods in (0, {MAX_SAMPLE_PERIOD_S}] s.",
         body = config.max_body_bytes,
         timeout = config.solve_timeout.as_secs_f64(),
     ));
