@@ -61,11 +61,11 @@ pub struct FtSetup {
     /// Least normal force of a loaded foot (N), default 1.
     #[serde(default = "default_threshold")]
     pub threshold_n: f64,
-    /// Friction coefficient for the friction-cone check (none if omitted;
-    /// seed 000 uses 0.8, rubber on dry concrete).
+    /// Friction coefficient for the friction-cone check, in (0, 10] (none
+    /// if omitted; seed 000 uses 0.8, rubber on dry concrete).
     #[serde(default)]
     pub mu: Option<f64>,
-    /// Sample period (s), default 0.005.
+    /// Sample period (s), in (0, 1], default 0.005.
     #[serde(default = "default_dt")]
     pub dt_s: f64,
 }
@@ -215,11 +215,9 @@ fn compute(setup: &FtSetup, readings: &[[FootReading; 2]], at: &str) -> Result<F
     if !(setup.threshold_n.is_finite() && setup.threshold_n > 0.0) {
         return Err(Problem::invalid(format!("{at}/threshold_n"), "must be a finite number > 0"));
     }
-    if !(setup.dt_s.is_finite() && setup.dt_s > 0.0) {
-        return Err(Problem::invalid(format!("{at}/dt_s"), "must be a finite number > 0"));
-    }
-    if setup.mu.is_some_and(|m| !(m.is_finite() && m > 0.0)) {
-        return Err(Problem::invalid(format!("{at}/mu"), "must be a finite number > 0"));
+    super::limits::SAMPLE_PERIOD.check(&format!("{at}/dt_s"), setup.dt_s)?;
+    if let Some(mu) = setup.mu {
+        super::limits::FRICTION.check(&format!("{at}/mu"), mu)?;
     }
     let sensors = FtSensors {
         sensor_in_sole: [
@@ -312,13 +310,13 @@ pub struct FtCsvQuery {
     /// Right sole yaw (rad).
     #[serde(default)]
     pub right_yaw_rad: Option<f64>,
-    /// Friction coefficient for the friction check.
+    /// Friction coefficient for the friction check, in (0, 10].
     #[serde(default)]
     pub mu: Option<f64>,
     /// Least normal force of a loaded foot (N), default 1.
     #[serde(default)]
     pub threshold_n: Option<f64>,
-    /// Sample period (s) when the CSV has no `t_s` column; default 0.005.
+    /// Sample period (s), in (0, 1], when the CSV has no `t_s` column; default 0.005.
     #[serde(default)]
     pub dt_s: Option<f64>,
 }
@@ -328,7 +326,7 @@ const WRENCH_COLUMNS: [&str; 6] = ["fx_n", "fy_n", "fz_n", "mx_nm", "my_nm", "mz
 const POSE_COLUMNS: [&str; 3] = ["x_m", "y_m", "yaw_rad"];
 
 /// Computes CoPs and the ZMP from CSV: a header line, then one row per
-/// sample. Columns (any order, names as below, unknown ones are an error):
+/// sample. Columns (any order, names as below, each once; unknown ones are an error):
 /// `t_s` (optional; its first step sets dt), `left_fx_n … left_mz_nm` and
 /// `right_fx_n … right_mz_nm` (a foot without its six columns is unloaded),
 /// and optionally `left_x_m, left_y_m, left_yaw_rad` (and right) for sole
@@ -347,6 +345,13 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery) -> Result<FtZmpResponse, Proble
                 name.strip_prefix(p).is_some_and(|rest| WRENCH_COLUMNS.contains(&rest) || POSE_COLUMNS.contains(&rest))
             })
     };
+    if let Some((i, twice)) = names.iter().enumerate().find(|(i, n)| names[..*i].contains(n)) {
+        let first = names.iter().position(|n| n == twice).unwrap_or(i) + 1;
+        return Err(csv_error(
+            header_line + 1,
+            format!("column '{twice}' appears twice (columns {first} and {}); give each column once", i + 1),
+        ));
+    }
     if let Some(bad) = names.iter().find(|n| !known(n)) {
         return Err(csv_error(
             header_line + 1,

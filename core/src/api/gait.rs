@@ -2,6 +2,7 @@
 //! generator → the walking pattern, its diagnostics and, on request, the
 //! joint trajectories; as JSON or as CSV (one row per sample).
 
+use super::json;
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
 use super::{Clock, Warning};
@@ -119,7 +120,7 @@ fn default_preview_jerk_weight() -> f64 {
 }
 
 /// The pattern generator and its settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum GeneratorIn {
@@ -167,6 +168,38 @@ pub enum GeneratorIn {
         jerk_weight: f64,
     },
 }
+
+/// [`GeneratorIn`] read externally tagged ([`json::InternallyTagged`]).
+#[derive(Serialize, Deserialize)]
+#[serde(remote = "GeneratorIn", rename_all = "snake_case", deny_unknown_fields)]
+enum GeneratorInTwin {
+    Lipm,
+    PreviewControl {
+        #[serde(default = "default_preview_horizon")]
+        preview_horizon_s: f64,
+        #[serde(default = "default_preview_zmp_weight")]
+        zmp_weight: f64,
+        #[serde(default = "default_preview_jerk_weight")]
+        jerk_weight: f64,
+    },
+    CapturePoint,
+    ExtendedCapturePoint {
+        #[serde(default)]
+        ramp_in_s: Option<f64>,
+        #[serde(default)]
+        initial_com_height_m: Option<f64>,
+    },
+    ZmpQp {
+        #[serde(default = "default_qp_margin")]
+        margin_m: f64,
+        #[serde(default = "default_qp_zmp_weight")]
+        zmp_weight: f64,
+        #[serde(default = "default_qp_jerk_weight")]
+        jerk_weight: f64,
+    },
+}
+
+json::deserialize_internally_tagged!(GeneratorIn, "type", GeneratorInTwin);
 
 fn default_qp_margin() -> f64 {
     ZmpQpParams::default().margin
@@ -275,13 +308,13 @@ pub struct GaitPlanRequest {
     /// Swing-foot apex height (m), default 0.05.
     #[serde(default = "default_step_height")]
     pub step_height_m: f64,
-    /// Sample period (s), default 0.005; the plan may have at most 60,000 samples.
+    /// Sample period (s), in (0, 1], default 0.005; the plan may have at most 60,000 samples.
     #[serde(default = "default_dt")]
     pub dt_s: f64,
     /// The generator (default `{"type": "lipm"}`).
     #[serde(default = "default_generator")]
     pub generator: GeneratorIn,
-    /// Gravity (m/s²), default 9.80665.
+    /// Gravity (m/s²), in (0, 100], default 9.80665.
     #[serde(default)]
     pub gravity_mps2: Option<f64>,
     /// Also compute joint trajectories by CoM IK (default: no).
@@ -625,12 +658,9 @@ fn prepare(req: &GaitPlanRequest) -> Result<(FootstepPlan, GaitSettings), Proble
         }
     };
     let gravity = req.gravity_mps2.unwrap_or(crate::STANDARD_GRAVITY);
-    let positive = [
-        ("/com_height_m", req.com_height_m),
-        ("/step_height_m", req.step_height_m),
-        ("/dt_s", req.dt_s),
-        ("/gravity_mps2", gravity),
-    ];
+    super::limits::SAMPLE_PERIOD.check("/dt_s", req.dt_s)?;
+    super::limits::GRAVITY.check("/gravity_mps2", gravity)?;
+    let positive = [("/com_height_m", req.com_height_m), ("/step_height_m", req.step_height_m)];
     for (pointer, v) in positive {
         let ok = v.is_finite() && (v > 0.0 || (pointer == "/step_height_m" && v == 0.0));
         if !ok {
@@ -707,15 +737,14 @@ fn gait_problem(e: GaitError, req: &GaitPlanRequest) -> Problem {
                 (None, Some(k)) => format!("/footsteps/steps/{k}/liftoff_s"),
                 (None, None) => "/footsteps/end_s".to_string(),
             };
-            Problem::invalid(
-                pointer,
-                format!(
-                    "the {what}{} lasts less than the {} sample(s) it needs at dt = {} s",
-                    step.map_or(String::new(), |k| format!(" of step {k}")),
-                    if what.starts_with("initial") || what.starts_with("final") { 4 } else { 1 },
-                    req.dt_s
-                ),
-            )
+            let message = format!(
+                "the {what}{} lasts less than the {} sample(s) it needs at dt = {} s",
+                step.map_or(String::new(), |k| format!(" of step {k}")),
+                if what.starts_with("initial") || what.starts_with("final") { 4 } else { 1 },
+                req.dt_s
+            );
+            // Either the phase is too short or the sample period too long.
+            many([(pointer, message.clone()), ("/dt_s".to_string(), message)].into_iter())
         }
         GaitError::ComHeight { requested, max } => Problem::invalid(
             "/com_height_m",
@@ -738,6 +767,13 @@ fn gait_problem(e: GaitError, req: &GaitPlanRequest) -> Problem {
             };
             Problem::invalid(format!("/generator/{field}"), format!("{value} is invalid: {requirement}"))
         }
+        GaitError::Preview(PreviewError::HorizonTooLong { samples, max }) => Problem::invalid(
+            "/generator/preview_horizon_s",
+            format!(
+                "the horizon is {samples} samples at dt = {} s; at most {max} are allowed (shorten it or increase dt_s)",
+                req.dt_s
+            ),
+        ),
         GaitError::Preview(other) => {
             Problem::field(ProblemKind::Infeasible, "/generator", format!("preview control failed: {other}"))
         }
