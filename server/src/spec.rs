@@ -66,7 +66,6 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples. \
          Physical constants a request may set: gravity ≤ {MAX_GRAVITY_MPS2} m/s², friction coefficients in (0, \
          {MAX_FRICTION_COEFFICIENT}], sample periods in (0, {MAX_SAMPLE_PERIOD_S}] s.\n\n\
-
          **Connections.** URI ≤ {MAX_URI_BYTES} bytes (414); ≤ {MAX_HEADERS} headers of ≤ {MAX_HEADER_BYTES} bytes \
          in all (431); a declared `Content-Length` over the body limit is answered 413 before the body is read \
          (and `Expect: 100-continue` then gets no `100 Continue`). A request's headers must arrive within \
