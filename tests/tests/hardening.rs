@@ -469,16 +469,11 @@ fn f04_idle_and_slow_connections_are_closed() {
 #[test]
 fn f05_imports_hold_the_model_caps() {
     let server = Server::start(&[], None);
+    // Bare links (no inertia) keep 10,000 of them under the body limit.
     let chain = |n: usize, kind: &str| {
-        let mut u = String::from(
-            "<robot name=\"big\"><link name=\"l0\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>",
-        );
+        let mut u = String::from("<robot name=\"big\"><link name=\"l0\"/>");
         for i in 1..n {
-            u += &format!(
-                "<link name=\"l{i}\"><inertial><mass value=\"1\"/><inertia ixx=\"1\" iyy=\"1\" izz=\"1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\
-                <joint name=\"j{i}\" type=\"{kind}\"><parent link=\"l{}\"/><child link=\"l{i}\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>",
-                i - 1
-            );
+            u += &format!("<link name=\"l{i}\"/><joint name=\"j{i}\" type=\"{kind}\"><parent link=\"l{}\"/><child link=\"l{i}\"/></joint>", i - 1);
         }
         u + "</robot>"
     };
@@ -493,6 +488,7 @@ fn f05_imports_hold_the_model_caps() {
         );
         a.problem(422, what);
         println!("{what}: 422 at {:?}", a.pointers());
+        assert_eq!(a.pointers(), ["/urdf"], "{what}");
     }
 }
 
