@@ -8,6 +8,7 @@
 //! `newton` at 1e-9 m is ≥ 250 000 samples/s (≤ 4 µs per sample).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use gaitlab_core::api::Cancel;
 use gaitlab_core::gait::extended_capture_point::EcpParams;
 use gaitlab_core::gait::footsteps::WalkParameters;
 use gaitlab_core::gait::joints::initial_base;
@@ -29,7 +30,7 @@ fn targets(model: &Model, width: f64, com_height: f64) -> Vec<ComIkTarget> {
         gravity: gaitlab_core::STANDARD_GRAVITY,
         generator: Generator::ExtendedCapturePoint(EcpParams::default(), None),
     };
-    let pattern = solve(model, &walk.plan(), &settings).expect("the walk plans").pattern;
+    let pattern = solve(model, &walk.plan(), &settings, Cancel::never()).expect("the walk plans").pattern;
     let sole = |f: &gaitlab_core::gait::swing::FootPose| {
         Isometry3::from_parts(Translation3::new(f.x, f.y, f.z), UnitQuaternion::from_euler_angles(0.0, 0.0, f.yaw))
     };
@@ -62,8 +63,8 @@ fn com_ik(c: &mut Criterion) {
             let (newton, ccgd) = (NewtonConfig::default(), CcgdConfig::default());
             let mut solve = |k: usize, start: &Vector3<f64>, q: &mut [f64]| {
                 match method {
-                    Method::Newton => ik.newton(model, &targets[k], &newton, start, q),
-                    Method::Ccgd => ik.ccgd(model, &targets[k], &ccgd, start, q),
+                    Method::Newton => ik.newton(model, &targets[k], &newton, start, q, Cancel::never()),
+                    Method::Ccgd => ik.ccgd(model, &targets[k], &ccgd, start, q, Cancel::never()),
                 }
                 .expect("the walk is reachable")
             };

@@ -3,6 +3,7 @@
 //! with joint trajectories by Newton CoM IK at every sample.
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use gaitlab_core::api::Cancel;
 use gaitlab_core::gait::extended_capture_point::EcpParams;
 use gaitlab_core::gait::footsteps::WalkParameters;
 use gaitlab_core::gait::joints::{ComIkSettings, joint_trajectory};
@@ -39,7 +40,7 @@ fn gait(c: &mut Criterion) {
                 generator: generator.clone(),
             };
             group.bench_with_input(BenchmarkId::new(generator.name(), steps), &plan, |b, plan| {
-                b.iter(|| black_box(solve(model, plan, &settings).expect("solves")))
+                b.iter(|| black_box(solve(model, plan, &settings, Cancel::never()).expect("solves")))
             });
             let newton = ComIkSettings::Newton(NewtonConfig::default());
             group.bench_with_input(
@@ -47,8 +48,10 @@ fn gait(c: &mut Criterion) {
                 &plan,
                 |b, plan| {
                     b.iter(|| {
-                        let solved = solve(model, plan, &settings).expect("solves");
-                        black_box(joint_trajectory(model, &solved.pattern, &newton).expect("reachable"))
+                        let solved = solve(model, plan, &settings, Cancel::never()).expect("solves");
+                        black_box(
+                            joint_trajectory(model, &solved.pattern, &newton, Cancel::never()).expect("reachable"),
+                        )
                     })
                 },
             );

@@ -9,6 +9,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gaitlab_core::STANDARD_GRAVITY;
+use gaitlab_core::api::Cancel;
 use gaitlab_core::gait::cart_table::{CartState, CartTable};
 use gaitlab_core::gait::preview_control::{PreviewParams, preview_control};
 use gaitlab_core::gait::zmp_qp::{SupportSchedule, ZmpQpParams, zmp_qp};
@@ -93,11 +94,17 @@ fn generators(c: &mut Criterion) {
         let initial = CartState::at_rest(w.zmp_ref[0]);
         let n = w.zmp_ref.len();
         group.bench_function(format!("preview_control/{steps}_steps_{n}_samples"), |b| {
-            b.iter(|| preview_control(&cart, &PreviewParams::default(), black_box(&w.zmp_ref), &initial).expect("ok"))
+            b.iter(|| {
+                preview_control(&cart, &PreviewParams::default(), black_box(&w.zmp_ref), &initial, Cancel::never())
+                    .expect("ok")
+            })
         });
         let support = SupportSchedule { polygons: &w.polygons, polygon_of_sample: &w.support };
         group.bench_function(format!("zmp_qp/{steps}_steps_{n}_samples"), |b| {
-            b.iter(|| zmp_qp(&cart, &ZmpQpParams::default(), black_box(&w.zmp_ref), &support, &initial).expect("ok"))
+            b.iter(|| {
+                zmp_qp(&cart, &ZmpQpParams::default(), black_box(&w.zmp_ref), &support, &initial, Cancel::never())
+                    .expect("ok")
+            })
         });
     }
     group.finish();

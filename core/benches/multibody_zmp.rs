@@ -9,6 +9,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gaitlab_core::STANDARD_GRAVITY;
+use gaitlab_core::api::Cancel;
 use gaitlab_core::dynamics::{BaseMotion, MotionData, forward_motion};
 use gaitlab_core::gait::extended_capture_point::EcpParams;
 use gaitlab_core::gait::footsteps::WalkParameters;
@@ -31,12 +32,14 @@ fn multibody(c: &mut Criterion) {
         gravity: STANDARD_GRAVITY,
         generator: Generator::ExtendedCapturePoint(EcpParams::default(), None),
     };
-    let pattern = solve(model, &walk.plan(), &settings).expect("the walk plans").pattern;
-    let traj = joint_trajectory(model, &pattern, &ComIkSettings::Newton(NewtonConfig::default())).expect("CoM IK");
+    let pattern = solve(model, &walk.plan(), &settings, Cancel::never()).expect("the walk plans").pattern;
+    let traj = joint_trajectory(model, &pattern, &ComIkSettings::Newton(NewtonConfig::default()), Cancel::never())
+        .expect("CoM IK");
     let motion = SampledMotion::of(&traj, pattern.timeline.dt);
     let n = pattern.timeline.samples;
     assert_eq!(n, 2001, "a 10 s plan at 200 Hz");
-    let out = multibody_zmp_trajectory(model, &motion, &pattern.zmp_implied, STANDARD_GRAVITY).expect("valid");
+    let out = multibody_zmp_trajectory(model, &motion, &pattern.zmp_implied, STANDARD_GRAVITY, Cancel::never())
+        .expect("valid");
     let d = out.deviation;
     eprintln!(
         "forrest: {n} samples; multibody ZMP vs cart-table ZMP: max {:.4} m (sample {:?}), RMS {:.4} m",
@@ -73,7 +76,9 @@ fn multibody(c: &mut Criterion) {
         })
     });
     c.bench_function(&format!("forrest/multibody_zmp/trajectory_{n}_samples"), |b| {
-        b.iter(|| black_box(multibody_zmp_trajectory(model, &motion, &pattern.zmp_implied, STANDARD_GRAVITY)))
+        b.iter(|| {
+            black_box(multibody_zmp_trajectory(model, &motion, &pattern.zmp_implied, STANDARD_GRAVITY, Cancel::never()))
+        })
     });
 }
 

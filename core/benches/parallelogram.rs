@@ -18,6 +18,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gaitlab_core::api::parallelogram::{parallelogram_gait, parallelogram_turn};
+use gaitlab_core::api::{Cancel, Ctx};
 use gaitlab_core::model::Side;
 use gaitlab_core::parallelogram::gait::{GaitParams, gait};
 use gaitlab_core::parallelogram::loads::{Contact, loads};
@@ -39,13 +40,19 @@ fn benches(c: &mut Criterion) {
         b.iter(|| loads(&model, black_box(&q), &rates, &rates, slope, Contact::Double))
     });
     let params = GaitParams { slope, ..GaitParams::preset() };
-    c.bench_function("gait/preset", |b| b.iter(|| gait(&model, black_box(&params)).unwrap()));
+    c.bench_function("gait/preset", |b| b.iter(|| gait(&model, black_box(&params), Cancel::never()).unwrap()));
     c.bench_function("api/gait", |b| {
         b.iter(|| {
-            parallelogram_gait(serde_json::from_str(r#"{"slope_rad": 0.1396, "points": false}"#).unwrap()).unwrap()
+            parallelogram_gait(
+                serde_json::from_str(r#"{"slope_rad": 0.1396, "points": false}"#).unwrap(),
+                &Ctx::detached(),
+            )
+            .unwrap()
         })
     });
-    c.bench_function("api/turn", |b| b.iter(|| parallelogram_turn(serde_json::from_str("{}").unwrap()).unwrap()));
+    c.bench_function("api/turn", |b| {
+        b.iter(|| parallelogram_turn(serde_json::from_str("{}").unwrap(), &Ctx::detached()).unwrap())
+    });
 }
 
 criterion_group!(parallelogram, benches);

@@ -32,6 +32,7 @@
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use gaitlab_core::STANDARD_GRAVITY as G;
+use gaitlab_core::api::Cancel;
 use gaitlab_core::dynamics::contact::ContactParams;
 use gaitlab_core::dynamics::inverse::{
     InverseDynamicsInput, inverse_dynamics_sample, inverse_dynamics_trajectory, supports,
@@ -155,14 +156,15 @@ fn rnea(c: &mut Criterion) {
         gravity: G,
         generator: Generator::ExtendedCapturePoint(EcpParams::default(), None),
     };
-    let pattern = solve(forrest, &walk.plan(), &settings).unwrap().pattern;
-    let traj = joint_trajectory(forrest, &pattern, &ComIkSettings::Newton(NewtonConfig::default())).unwrap();
+    let pattern = solve(forrest, &walk.plan(), &settings, Cancel::never()).unwrap().pattern;
+    let traj =
+        joint_trajectory(forrest, &pattern, &ComIkSettings::Newton(NewtonConfig::default()), Cancel::never()).unwrap();
     let n = pattern.timeline.samples;
     assert_eq!(n, 2001, "a 10 s plan at 200 Hz");
     let support = supports(&pattern.timeline);
     let input = InverseDynamicsInput { motion: SampledMotion::of(&traj, pattern.timeline.dt), support: &support };
     let params = ContactParams::default();
-    let out = inverse_dynamics_trajectory(forrest, &input, &params, G).unwrap();
+    let out = inverse_dynamics_trajectory(forrest, &input, &params, G, Cancel::never()).unwrap();
     eprintln!(
         "forrest walk: {n} samples, max base residual {:.2e}, {} unrealisable samples",
         out.max_base_residual,
@@ -193,7 +195,16 @@ fn rnea(c: &mut Criterion) {
             b.iter(|| {
                 black_box(
                     inverse_dynamics_sample(
-                        forrest, &mut data, &mut rnea, &base, joints, support[k], &params, G, &mut tau,
+                        forrest,
+                        &mut data,
+                        &mut rnea,
+                        &base,
+                        joints,
+                        support[k],
+                        &params,
+                        G,
+                        &mut tau,
+                        Cancel::never(),
                     )
                     .unwrap(),
                 )
@@ -203,7 +214,7 @@ fn rnea(c: &mut Criterion) {
     let mut group = c.benchmark_group("forrest/inverse_dynamics");
     group.sample_size(10);
     group.bench_function(format!("trajectory_{n}_samples"), |b| {
-        b.iter(|| black_box(inverse_dynamics_trajectory(forrest, &input, &params, G).unwrap()))
+        b.iter(|| black_box(inverse_dynamics_trajectory(forrest, &input, &params, G, Cancel::never()).unwrap()))
     });
     group.finish();
 }

@@ -20,6 +20,7 @@
 #![allow(clippy::unwrap_used)] // a bench's setup failing is a bench failing
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use gaitlab_core::api::Ctx;
 use gaitlab_core::api::{SizingRequest, SizingResponse, size_actuators};
 use serde_json::{Value, json};
 use std::hint::black_box;
@@ -65,7 +66,8 @@ fn sizing(c: &mut Criterion) {
         {"joints": ["l_ankle_pitch", "l_ankle_roll"], "drive": {"type": "parallel_ankle"}, "actuator": motor(8.5, 60.0)}
     ]});
     // The loads of the 10 s walk, from one full sizing with series.
-    let full: SizingResponse = size_actuators(request(json!({"plan": walk(), "recommend": false}))).unwrap();
+    let full: SizingResponse =
+        size_actuators(request(json!({"plan": walk(), "recommend": false})), &Ctx::detached()).unwrap();
     let n = full.samples;
     let names: Vec<String> = full.joints.iter().map(|g| g.joints[0].clone()).collect();
     let column = |f: &dyn Fn(&gaitlab_core::api::sizing::JointSizingOut) -> &Vec<f64>| -> Vec<Vec<f64>> {
@@ -80,7 +82,7 @@ fn sizing(c: &mut Criterion) {
     group.sample_size(10);
     for (label, v) in [("all_joints_table2", all), ("left_leg_drives", leg), ("given_loads", loads)] {
         let req = request(v);
-        group.bench_function(label, |b| b.iter(|| size_actuators(black_box(req.clone())).unwrap()));
+        group.bench_function(label, |b| b.iter(|| size_actuators(black_box(req.clone()), &Ctx::detached()).unwrap()));
     }
     group.finish();
 }

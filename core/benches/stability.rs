@@ -3,6 +3,7 @@
 //! ZMP wandering around the polygon centres).
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use gaitlab_core::api::Cancel;
 use gaitlab_core::stability::polygon::convex_hull;
 use gaitlab_core::stability::zmp_check::check_series;
 use nalgebra::Point2;
@@ -45,7 +46,7 @@ fn stability(c: &mut Criterion) {
     let mut group = c.benchmark_group("zmp_check");
     group.sample_size(10);
     group.bench_function("1e6_samples", |b| {
-        b.iter(|| black_box(check_series(&points, &of_sample, &polygons, Some(0.02))))
+        b.iter(|| black_box(check_series(&points, &of_sample, &polygons, Some(0.02), Cancel::never())))
     });
     group.finish();
 }

@@ -6,6 +6,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
+use gaitlab_core::api::Cancel;
 use gaitlab_core::kinematics::ComIk;
 use gaitlab_core::kinematics::com_ik::{CcgdConfig, ComIkTarget, NewtonConfig};
 use gaitlab_core::model::presets::preset;
@@ -30,16 +31,16 @@ fn ccgd_and_newton_allocate_nothing_per_sample() {
         };
         let mut p = Vector3::new(0.0, 0.0, start);
         // Warm-up outside the count (the presets' OnceLock, lazy statics).
-        p = ik.newton(model, &target(0), &NewtonConfig::default(), &p, &mut q).unwrap().base_position;
+        p = ik.newton(model, &target(0), &NewtonConfig::default(), &p, &mut q, Cancel::never()).unwrap().base_position;
         let before = dhat::HeapStats::get();
         for k in 1..300 {
             let t = target(k);
-            p = ik.newton(model, &t, &NewtonConfig::default(), &p, &mut q).unwrap().base_position;
-            p = ik.ccgd(model, &t, &CcgdConfig::default(), &p, &mut q).unwrap().base_position;
+            p = ik.newton(model, &t, &NewtonConfig::default(), &p, &mut q, Cancel::never()).unwrap().base_position;
+            p = ik.ccgd(model, &t, &CcgdConfig::default(), &p, &mut q, Cancel::never()).unwrap().base_position;
             // An error path too: a CCGD that cannot converge.
             let tight = CcgdConfig { tolerance: 1e-6, max_iterations: 20, ..Default::default() };
             let off = p + Vector3::new(0.005, 0.0, 0.0);
-            assert!(ik.ccgd(model, &t, &tight, &off, &mut q).is_err());
+            assert!(ik.ccgd(model, &t, &tight, &off, &mut q, Cancel::never()).is_err());
             solves += 3;
         }
         let after = dhat::HeapStats::get();

@@ -6,6 +6,7 @@
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
+use gaitlab_core::api::Cancel;
 use gaitlab_core::gait::cart_table::{CartState, CartTable, CartTrajectory};
 use gaitlab_core::gait::preview_control::{PreviewGains, PreviewParams};
 
@@ -20,9 +21,10 @@ fn a_second_preview_run_allocates_nothing() {
     let zmp: Vec<[f64; 2]> =
         (0..5000).map(|k| [0.2 * (k / 200) as f64, if (k / 200) % 2 == 0 { 0.1 } else { -0.1 }]).collect();
     let mut out = CartTrajectory::default();
-    gains.generate_to(&zmp, &CartState::at_rest(zmp[0]), &mut out).unwrap();
+    let cancel = Cancel::new();
+    gains.generate_to(&zmp, &CartState::at_rest(zmp[0]), &mut out, &cancel).unwrap();
     let before = dhat::HeapStats::get();
-    gains.generate_to(&zmp, &CartState::at_rest(zmp[0]), &mut out).unwrap();
+    gains.generate_to(&zmp, &CartState::at_rest(zmp[0]), &mut out, &cancel).unwrap();
     let after = dhat::HeapStats::get();
     dhat::assert_eq!(after.total_blocks, before.total_blocks);
     assert_eq!(out.len(), 5000);

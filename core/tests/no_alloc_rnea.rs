@@ -10,6 +10,7 @@
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
 
 use gaitlab_core::STANDARD_GRAVITY;
+use gaitlab_core::api::Cancel;
 use gaitlab_core::dynamics::contact::ContactParams;
 use gaitlab_core::dynamics::inverse::inverse_dynamics_sample;
 use gaitlab_core::dynamics::{BaseMotion, ExternalWrench, RneaData, rnea_fixed, rnea_floating};
@@ -70,6 +71,7 @@ fn rnea_and_single_support_inverse_dynamics_allocate_nothing_per_sample() {
                 &params,
                 g,
                 &mut tau,
+                Cancel::never(),
             )
             .unwrap();
             mount.force.z + residual.force.z + one.base_residual.force.norm() + tau[0]

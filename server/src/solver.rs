@@ -4,7 +4,7 @@
 use crate::{problem_response, reply_response};
 use axum::http::{HeaderValue, header};
 use axum::response::Response;
-use gaitlab_core::api::{Problem, ProblemKind, Reply};
+use gaitlab_core::api::{Cancel, Clock, Ctx, Problem, ProblemKind, Reply};
 use std::sync::Arc;
 use std::time::Duration;
 use tokio::sync::Semaphore;
@@ -29,7 +29,7 @@ impl Solver {
     /// runs past the deadline gets 503 `solve_timeout` (the solve finishes
     /// in the background, still holding its slot, so a flood of slow
     /// requests cannot pile up threads).
-    pub async fn run(&self, solve: impl FnOnce() -> Reply + Send + 'static) -> Response {
+    pub async fn run(&self, solve: impl FnOnce(&Ctx) -> Reply + Send + 'static) -> Response {
         let deadline = Instant::now() + self.timeout;
         let secs = self.timeout.as_secs_f64();
         let Ok(Ok(permit)) = timeout_at(deadline, self.permits.clone().acquire_owned()).await else {
@@ -40,7 +40,8 @@ impl Solver {
         };
         let task = tokio::task::spawn_blocking(move || {
             let _slot = permit;
-            solve()
+            let clock = WallClock(std::time::Instant::now());
+            solve(&Ctx::new(&clock, Cancel::never()))
         });
         match timeout_at(deadline, task).await {
             Ok(Ok(reply)) => reply_response(reply),
@@ -52,6 +53,15 @@ impl Solver {
                 format!("the solve did not finish within the server's limit of {secs} s; make the request smaller"),
             )),
         }
+    }
+}
+
+/// Wall-clock time for the solve-time diagnostics.
+struct WallClock(std::time::Instant);
+
+impl Clock for WallClock {
+    fn now_s(&self) -> f64 {
+        self.0.elapsed().as_secs_f64()
     }
 }
 

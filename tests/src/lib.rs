@@ -73,35 +73,37 @@ fn query_string(query: &Value) -> String {
         .unwrap_or_default()
 }
 
-/// Runs a call through `core::api` directly, as the server and WASM do.
+/// Runs a call through `core::api` directly, as the server and WASM do
+/// (with no clock, so solve times read 0, and a token never set).
 pub fn call_core(call: &Call) -> Answer {
     let body = serde_json::to_vec(&call.arg).expect("serialisable");
+    let ctx = api::Ctx::detached();
     let reply: Reply = match call.op.as_str() {
         "health" => api::reply(Ok(api::health())),
         "list_robots" => api::reply(Ok(api::list_robots())),
         "get_robot" => api::reply(api::get_robot(call.arg.as_str().unwrap_or_default())),
-        "import_urdf" => api::call(&body, api::import_urdf),
-        "forward_kinematics" => api::call(&body, api::forward_kinematics),
-        "gait_plan" => api::call(&body, |r| api::gait_plan(r, &api::NoClock)),
-        "com_ik" => api::call(&body, api::com_ik),
-        "zmp_check" => api::call(&body, api::zmp_check),
-        "multibody_zmp" => api::call(&body, api::multibody_zmp),
-        "ft_zmp" => api::call(&body, api::ft_zmp),
-        "static_check" => api::call(&body, api::static_check),
-        "push_test" => api::call(&body, api::push_test),
+        "import_urdf" => api::call(&body, &ctx, api::import_urdf),
+        "forward_kinematics" => api::call(&body, &ctx, api::forward_kinematics),
+        "gait_plan" => api::call(&body, &ctx, api::gait_plan),
+        "com_ik" => api::call(&body, &ctx, api::com_ik),
+        "zmp_check" => api::call(&body, &ctx, api::zmp_check),
+        "multibody_zmp" => api::call(&body, &ctx, api::multibody_zmp),
+        "ft_zmp" => api::call(&body, &ctx, api::ft_zmp),
+        "static_check" => api::call(&body, &ctx, api::static_check),
+        "push_test" => api::call(&body, &ctx, api::push_test),
         "ft_zmp_csv" => {
             let query: api::FtCsvQuery = serde_json::from_value(call.arg["query"].clone()).expect("a CSV query");
-            api::reply(api::ft_zmp_csv(call.arg["csv"].as_str().unwrap_or_default(), &query))
+            api::reply(api::ft_zmp_csv(call.arg["csv"].as_str().unwrap_or_default(), &query, &ctx))
         }
-        "inverse_dynamics" => api::call(&body, api::inverse_dynamics),
+        "inverse_dynamics" => api::call(&body, &ctx, api::inverse_dynamics),
         "list_actuators" => api::reply(Ok(api::list_actuators())),
-        "size_actuators" => api::call(&body, api::size_actuators),
-        "evaluate_drive" => api::call(&body, api::evaluate_drive),
+        "size_actuators" => api::call(&body, &ctx, api::size_actuators),
+        "evaluate_drive" => api::call(&body, &ctx, api::evaluate_drive),
         "parallelogram_preset" => api::reply(Ok(api::parallelogram::parallelogram_preset())),
-        "parallelogram_configuration" => api::call(&body, api::parallelogram::parallelogram_configuration),
-        "parallelogram_forward" => api::call(&body, api::parallelogram::parallelogram_forward),
-        "parallelogram_gait" => api::call(&body, api::parallelogram::parallelogram_gait),
-        "parallelogram_turn" => api::call(&body, api::parallelogram::parallelogram_turn),
+        "parallelogram_configuration" => api::call(&body, &ctx, api::parallelogram::parallelogram_configuration),
+        "parallelogram_forward" => api::call(&body, &ctx, api::parallelogram::parallelogram_forward),
+        "parallelogram_gait" => api::call(&body, &ctx, api::parallelogram::parallelogram_gait),
+        "parallelogram_turn" => api::call(&body, &ctx, api::parallelogram::parallelogram_turn),
         other => panic!("no core operation {other}; add it to gaitlab_tests::call_core"),
     };
     Answer { status: reply.status, body: serde_json::from_str(&reply.body).expect("core replies are JSON") }

@@ -5,7 +5,7 @@
 //! bytes are the same). A failed call throws the problem JSON string —
 //! the RFC 9457 object the server would send, `status` included.
 
-use gaitlab_core::api::{self, Reply};
+use gaitlab_core::api::{self, Cancel, Ctx, Reply};
 use wasm_bindgen::prelude::wasm_bindgen;
 
 #[wasm_bindgen]
@@ -22,6 +22,14 @@ impl api::Clock for DateClock {
     fn now_s(&self) -> f64 {
         date_now() / 1000.0
     }
+}
+
+/// The context of every POST operation: the browser's clock, and a token
+/// that is never set (the bundle has no deadline of its own: a call runs to
+/// its end in the page's Web Worker, within the work caps of
+/// `core::api::limits`).
+fn ctx() -> Ctx<'static> {
+    Ctx::new(&DateClock, Cancel::never())
 }
 
 fn into_result(reply: Reply) -> Result<String, String> {
@@ -49,49 +57,49 @@ pub fn get_robot(id: &str) -> Result<String, String> {
 /// `POST /v1/robots/import/urdf`.
 #[wasm_bindgen]
 pub fn import_urdf(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::import_urdf))
+    into_result(api::call(request.as_bytes(), &ctx(), api::import_urdf))
 }
 
 /// `POST /v1/kinematics/forward`.
 #[wasm_bindgen]
 pub fn forward_kinematics(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::forward_kinematics))
+    into_result(api::call(request.as_bytes(), &ctx(), api::forward_kinematics))
 }
 
 /// `POST /v1/kinematics/com-ik`.
 #[wasm_bindgen]
 pub fn com_ik(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::com_ik))
+    into_result(api::call(request.as_bytes(), &ctx(), api::com_ik))
 }
 
 /// `POST /v1/gait/plan` (JSON).
 #[wasm_bindgen]
 pub fn gait_plan(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), |r| api::gait_plan(r, &DateClock)))
+    into_result(api::call(request.as_bytes(), &ctx(), api::gait_plan))
 }
 
 /// `POST /v1/gait/plan` with `Accept: text/csv`.
 #[wasm_bindgen]
 pub fn gait_plan_csv(request: &str) -> Result<String, String> {
-    into_result(api::call_csv(request.as_bytes(), |r| api::gait_plan_csv(r, &DateClock)))
+    into_result(api::call_csv(request.as_bytes(), &ctx(), api::gait_plan_csv))
 }
 
 /// `POST /v1/stability/zmp-check`.
 #[wasm_bindgen]
 pub fn zmp_check(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::zmp_check))
+    into_result(api::call(request.as_bytes(), &ctx(), api::zmp_check))
 }
 
 /// `POST /v1/stability/multibody-zmp`.
 #[wasm_bindgen]
 pub fn multibody_zmp(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::multibody_zmp))
+    into_result(api::call(request.as_bytes(), &ctx(), api::multibody_zmp))
 }
 
 /// `POST /v1/stability/ft-zmp` (JSON).
 #[wasm_bindgen]
 pub fn ft_zmp(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::ft_zmp))
+    into_result(api::call(request.as_bytes(), &ctx(), api::ft_zmp))
 }
 
 /// `POST /v1/stability/ft-zmp` with a CSV body; `query` is the query
@@ -99,7 +107,7 @@ pub fn ft_zmp(request: &str) -> Result<String, String> {
 #[wasm_bindgen]
 pub fn ft_zmp_csv(csv: &str, query: &str) -> Result<String, String> {
     let reply = match api::parse::<api::FtCsvQuery>(query.as_bytes()) {
-        Ok(q) => api::reply(api::ft_zmp_csv(csv, &q)),
+        Ok(q) => api::reply(api::ft_zmp_csv(csv, &q, &ctx())),
         Err(p) => api::reply::<()>(Err(p)),
     };
     into_result(reply)
@@ -108,19 +116,19 @@ pub fn ft_zmp_csv(csv: &str, query: &str) -> Result<String, String> {
 /// `POST /v1/stability/static`.
 #[wasm_bindgen]
 pub fn static_check(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::static_check))
+    into_result(api::call(request.as_bytes(), &ctx(), api::static_check))
 }
 
 /// `POST /v1/stability/push`.
 #[wasm_bindgen]
 pub fn push_test(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::push_test))
+    into_result(api::call(request.as_bytes(), &ctx(), api::push_test))
 }
 
 /// `POST /v1/dynamics/inverse`.
 #[wasm_bindgen]
 pub fn inverse_dynamics(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::inverse_dynamics))
+    into_result(api::call(request.as_bytes(), &ctx(), api::inverse_dynamics))
 }
 
 /// `GET /v1/actuators`.
@@ -132,13 +140,13 @@ pub fn list_actuators() -> Result<String, String> {
 /// `POST /v1/actuators/size`.
 #[wasm_bindgen]
 pub fn size_actuators(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::size_actuators))
+    into_result(api::call(request.as_bytes(), &ctx(), api::size_actuators))
 }
 
 /// `POST /v1/drives/evaluate`.
 #[wasm_bindgen]
 pub fn evaluate_drive(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::evaluate_drive))
+    into_result(api::call(request.as_bytes(), &ctx(), api::evaluate_drive))
 }
 
 /// `GET /v1/parallelogram/preset`.
@@ -150,23 +158,23 @@ pub fn parallelogram_preset() -> Result<String, String> {
 /// `POST /v1/parallelogram/configuration`.
 #[wasm_bindgen]
 pub fn parallelogram_configuration(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::parallelogram::parallelogram_configuration))
+    into_result(api::call(request.as_bytes(), &ctx(), api::parallelogram::parallelogram_configuration))
 }
 
 /// `POST /v1/parallelogram/forward`.
 #[wasm_bindgen]
 pub fn parallelogram_forward(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::parallelogram::parallelogram_forward))
+    into_result(api::call(request.as_bytes(), &ctx(), api::parallelogram::parallelogram_forward))
 }
 
 /// `POST /v1/parallelogram/gait`.
 #[wasm_bindgen]
 pub fn parallelogram_gait(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::parallelogram::parallelogram_gait))
+    into_result(api::call(request.as_bytes(), &ctx(), api::parallelogram::parallelogram_gait))
 }
 
 /// `POST /v1/parallelogram/turn`.
 #[wasm_bindgen]
 pub fn parallelogram_turn(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), api::parallelogram::parallelogram_turn))
+    into_result(api::call(request.as_bytes(), &ctx(), api::parallelogram::parallelogram_turn))
 }

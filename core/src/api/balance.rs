@@ -1,17 +1,19 @@
 //! `POST /v1/stability/static` (a pose on a slope) and
 //! `POST /v1/stability/push` (a push during a planned walk).
 
-use super::Warning;
-use super::gait::{GaitPlanRequest, solve_request};
+use super::cancel::cancelled;
+use super::gait::{GaitPlanRequest, per_sample_reply, solve_request};
 use super::kinematics::{finite_origin, joint_vector};
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
+use super::{Ctx, Warning};
 use crate::kinematics::{center_of_mass, forward_kinematics};
 use crate::model::{Data, Side};
 use crate::stability::friction::RUBBER_ON_DRY_CONCRETE;
 use crate::stability::incline::{InclineError, InclineInput, SlopeLimitKind, incline_check};
 use crate::stability::push::{
-    Push, PushController, PushError, PushOutcome, PushPlan, PushTrace, largest_push, simulate_push_to,
+    DEFAULT_SETTLE_TIME, Push, PushController, PushError, PushOutcome, PushPlan, PushTrace, largest_push,
+    simulate_push_to,
 };
 use crate::stability::support_polygon::SupportPolygon;
 use nalgebra::{Point2, Point3};
@@ -135,7 +137,7 @@ fn binding(b: SlopeLimitKind) -> String {
 }
 
 /// Static stability of a pose on a slope.
-pub fn static_check(req: StaticRequest) -> Result<StaticResponse, Problem> {
+pub fn static_check(req: StaticRequest, _ctx: &Ctx) -> Result<StaticResponse, Problem> {
     let mut warnings = Vec::new();
     let (cog, support) = match (&req.pose, req.cog_m, &req.support_polygon_m) {
         (Some(p), None, None) => pose_support(p, &mut warnings)?,
@@ -341,6 +343,7 @@ pub struct PushResponse {
 
 fn push_problem(e: PushError) -> Problem {
     match e {
+        PushError::Cancelled => cancelled(),
         PushError::Gain { value, max } => Problem::invalid(
             "/gain_per_s",
             format!("gain {value} 1/s makes the sampled loop unstable; at most {max:.3}"),
@@ -367,9 +370,18 @@ fn push_problem(e: PushError) -> Problem {
     }
 }
 
+/// Numbers per simulated sample of a push test's reply: t, CoM, capture
+/// point, ZMP, saturated.
+const PUSH_FIELDS_PER_SAMPLE: usize = 8;
+
 /// Simulates a push during a planned walk.
-pub fn push_test(req: PushRequest) -> Result<PushResponse, Problem> {
-    let (model, settings, solved) = solve_request(&req.plan).map_err(|p| p.under("/plan"))?;
+pub fn push_test(req: PushRequest, ctx: &Ctx) -> Result<PushResponse, Problem> {
+    // The reply holds the plan's samples and the settling ones after it.
+    let settle = (DEFAULT_SETTLE_TIME / req.plan.dt_s).round();
+    let settle = if settle.is_finite() && settle >= 0.0 { settle as usize } else { 0 };
+    let per_sample = |_: &crate::model::Model| PUSH_FIELDS_PER_SAMPLE;
+    let reply = per_sample_reply(&req.plan, &per_sample, settle.saturating_mul(PUSH_FIELDS_PER_SAMPLE));
+    let (model, settings, solved) = solve_request(&req.plan, None, &reply, ctx.cancel).map_err(|p| p.under("/plan"))?;
     let omega = solved.omega;
     let plan = PushPlan::from_pattern(&solved.pattern, omega).map_err(push_problem)?;
     let mut controller = PushController::new(omega, req.mass_kg.unwrap_or(model.total_mass()));
@@ -386,10 +398,10 @@ pub fn push_test(req: PushRequest) -> Result<PushResponse, Problem> {
     let sample = (p.t_s / settings.dt).round() as usize;
     let direction = [p.direction_rad.cos(), p.direction_rad.sin()];
     let mut trace = PushTrace::default();
-    let report = simulate_push_to(&plan, &controller, &Push { impulse: p.impulse_ns, direction, sample }, &mut trace)
-        .map_err(push_problem)?;
+    let push = Push { impulse: p.impulse_ns, direction, sample };
+    let report = simulate_push_to(&plan, &controller, &push, &mut trace, ctx.cancel).map_err(push_problem)?;
     let limit = if req.find_limit {
-        let l = largest_push(&plan, &controller, sample, direction).map_err(push_problem)?;
+        let l = largest_push(&plan, &controller, sample, direction, ctx.cancel).map_err(push_problem)?;
         Some(PushLimitOut {
             largest_recovered_ns: l.impulse,
             smallest_failing_ns: l.failing,

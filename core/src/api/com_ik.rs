@@ -1,13 +1,15 @@
 //! `POST /v1/kinematics/com-ik`: a CoM target (or a trajectory of them)
 //! and both sole poses → joint angles, by seed 001's CCGD or Newton.
 
-use super::Warning;
+use super::cancel::cancelled;
 use super::gait::{ComIkIn, ComIkMethodIn};
 use super::kinematics::finite_origin;
+use super::limits::{MAX_OUTPUT_VALUES, check_com_ik_work, check_output, output_values};
 use super::model::{Origin, RobotRef};
 use super::problem::{Problem, ProblemKind};
+use super::{Ctx, Warning};
 use crate::gait::joints::{ComIkSettings, initial_base};
-use crate::kinematics::com_ik::{ComIk, ComIkTarget};
+use crate::kinematics::com_ik::{ComIk, ComIkError, ComIkTarget};
 use crate::model::Side;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -43,7 +45,8 @@ pub struct ComIkRequest {
     /// previous solution.
     #[serde(default)]
     pub initial_base_m: Option<[f64; 3]>,
-    /// CoM targets (m, world), 1 to 60,000, solved in order.
+    /// CoM targets (m, world), 1 to 60,000, solved in order; with the
+    /// method's iteration cap they must stay within the CoM IK work cap.
     pub com_m: Vec<[f64; 3]>,
 }
 
@@ -79,13 +82,26 @@ pub struct ComIkResponse {
     pub warnings: Vec<Warning>,
 }
 
-/// Solves the CoM IK for every target.
-pub fn com_ik(req: ComIkRequest) -> Result<ComIkResponse, Problem> {
+/// Numbers per target of the reply besides its joint angles: the base,
+/// the CoM reached, the residual and the iteration count.
+const FIELDS_PER_TARGET: usize = 8;
+
+/// Solves the CoM IK for every target, polling `ctx.cancel` at every
+/// target and every iteration.
+pub fn com_ik(req: ComIkRequest, ctx: &Ctx) -> Result<ComIkResponse, Problem> {
     let model = req.robot.resolve("/robot")?;
     let settings = req.ik.settings("/ik")?;
-    if req.com_m.is_empty() || req.com_m.len() > MAX_COM_TARGETS {
-        return Err(Problem::invalid("/com_m", format!("{} targets; give 1 to {MAX_COM_TARGETS}", req.com_m.len())));
+    let n = req.com_m.len();
+    if n == 0 || n > MAX_COM_TARGETS {
+        return Err(Problem::invalid("/com_m", format!("{n} targets; give 1 to {MAX_COM_TARGETS}")));
     }
+    check_com_ik_work(n, &settings, &model, "/ik", "/com_m", "CoM targets")?;
+    let per = model.nq() + FIELDS_PER_TARGET;
+    check_output(
+        output_values(n, per, model.nq()),
+        "/com_m",
+        &format!("{n} targets × {per} numbers: give at most {} targets", MAX_OUTPUT_VALUES / per),
+    )?;
     for (k, c) in req.com_m.iter().enumerate() {
         if let Some(i) = c.iter().position(|v| !v.is_finite()) {
             return Err(Problem::invalid(format!("/com_m/{k}/{i}"), "must be a finite number"));
@@ -107,6 +123,7 @@ pub fn com_ik(req: ComIkRequest) -> Result<ComIkResponse, Problem> {
     let mut results = Vec::with_capacity(req.com_m.len());
     let mut warnings = Vec::new();
     for (k, c) in req.com_m.iter().enumerate() {
+        ctx.cancel.check()?;
         let target = ComIkTarget {
             com: Point3::from(*c),
             left_sole: left,
@@ -114,15 +131,16 @@ pub fn com_ik(req: ComIkRequest) -> Result<ComIkResponse, Problem> {
             base_orientation: UnitQuaternion::from(base_rotation),
         };
         let solved = match &settings {
-            ComIkSettings::Ccgd(cfg) => ik.ccgd(&model, &target, cfg, &base, &mut q),
-            ComIkSettings::Newton(cfg) => ik.newton(&model, &target, cfg, &base, &mut q),
+            ComIkSettings::Ccgd(cfg) => ik.ccgd(&model, &target, cfg, &base, &mut q, ctx.cancel),
+            ComIkSettings::Newton(cfg) => ik.newton(&model, &target, cfg, &base, &mut q, ctx.cancel),
         }
-        .map_err(|e| {
-            Problem::field(
+        .map_err(|e| match e {
+            ComIkError::Cancelled => cancelled(),
+            e => Problem::field(
                 ProblemKind::Infeasible,
                 format!("/com_m/{k}"),
                 format!("CoM target {k} ({:.4}, {:.4}, {:.4}) m: {e}", c[0], c[1], c[2]),
-            )
+            ),
         })?;
         base = solved.base_position;
         for side in Side::BOTH {

@@ -11,6 +11,7 @@
 //! joint map of the actuator's peak effort at rest gives the joint effort
 //! available, τ_max N(q) η_f; the joint speed available is ω_max / |N(q)|.
 
+use super::Ctx;
 use super::actuators::ActuatorSpec;
 use super::problem::Problem;
 use crate::actuation::ball_screw_knee::{KneeParams, MotorLimits};
@@ -508,8 +509,10 @@ fn check_range(at: &str, r: [f64; 2]) -> Result<[f64; 2], Problem> {
     }
 }
 
-/// Evaluates a drive over a range of joint positions.
-pub fn evaluate_drive(req: DriveEvaluateRequest) -> Result<DriveEvaluateResponse, Problem> {
+/// Evaluates a drive over a range of joint positions, polling `ctx.cancel`
+/// once per pose (the ankle's grid: 40,000 poses, 86 ms measured at the
+/// cap with the reply).
+pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvaluateResponse, Problem> {
     let resolved = req.drive.resolve("/drive")?;
     let limits = match (&req.actuator, req.actuator_limits) {
         (Some(_), Some(_)) => {
@@ -562,6 +565,7 @@ pub fn evaluate_drive(req: DriveEvaluateRequest) -> Result<DriveEvaluateResponse
         let mut grid = Vec::with_capacity(n * n);
         for i in 0..n {
             for k in 0..n {
+                ctx.cancel.check()?;
                 let robot = [linspace(r1, n, i), linspace(r2, n, k)];
                 let q = [s[0] * robot[0], s[1] * robot[1]];
                 let reach = ankle.reach(q).map_err(|e| Problem::invalid("/range", e.to_string()))?;
@@ -645,6 +649,7 @@ pub fn evaluate_drive(req: DriveEvaluateRequest) -> Result<DriveEvaluateResponse
     let mut act = [ActuatorState::default()];
     let mut joint = [JointState::default()];
     for k in 0..n {
+        ctx.cancel.check()?;
         let q = linspace(range, n, k);
         let unit = JointState { position: q, velocity: 1.0, effort: 0.0 };
         resolved.to_actuators(&[unit], &mut act).map_err(|e| Problem::invalid("/range", e.to_string()))?;
@@ -694,7 +699,7 @@ mod tests {
     use super::*;
 
     fn eval(v: serde_json::Value) -> Result<DriveEvaluateResponse, Problem> {
-        evaluate_drive(serde_json::from_value(v).unwrap())
+        evaluate_drive(serde_json::from_value(v).unwrap(), &Ctx::detached())
     }
 
     /// Seed 003 Fig. 8 through the API: the ideal FORREST knee with the

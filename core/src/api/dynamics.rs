@@ -3,6 +3,8 @@
 //! ([`crate::dynamics::inverse`]: floating-base RNEA with the contact
 //! wrenches of seed 003 eqs 54–56).
 
+use super::Ctx;
+use super::cancel::{Cancel, cancelled};
 use super::gait::GaitPlanRequest;
 use super::motion::{JointTrajectoryIn, ResolvedMotion, resolve_motion};
 use super::problem::{Problem, ProblemKind};
@@ -10,7 +12,7 @@ use crate::dynamics::contact::{ContactParams, FootWrench};
 use crate::dynamics::inverse::{
     InverseDynamicsError, InverseDynamicsInput, InverseDynamicsTrajectory, Unrealisable, inverse_dynamics_trajectory,
 };
-use crate::model::JointKind;
+use crate::model::{JointKind, Model};
 use crate::stability::multibody_zmp::MotionError;
 use serde::{Deserialize, Serialize};
 
@@ -156,9 +158,11 @@ pub(crate) fn solve_dynamics(
     m: &ResolvedMotion,
     params: &ContactParams,
     gravity: f64,
+    cancel: &Cancel,
 ) -> Result<InverseDynamicsTrajectory, Problem> {
     let input = InverseDynamicsInput { motion: m.sampled(), support: &m.support };
-    inverse_dynamics_trajectory(&m.model, &input, params, gravity).map_err(|e| match e {
+    inverse_dynamics_trajectory(&m.model, &input, params, gravity, cancel).map_err(|e| match e {
+        InverseDynamicsError::Cancelled | InverseDynamicsError::Motion(MotionError::Cancelled) => cancelled(),
         InverseDynamicsError::Motion(MotionError::TooFewSamples { .. }) => {
             Problem::invalid(if m.at == "/trajectory" { "/trajectory/q" } else { m.at }, e.to_string())
         }
@@ -205,12 +209,18 @@ fn foot_out(w: &FootWrench) -> FootWrenchOut {
     }
 }
 
+/// Numbers per sample of an inverse-dynamics reply besides the joint
+/// efforts: both feet's wrench, normal force, CoP, margin and friction
+/// ratio, and an unrealisable entry.
+const DYNAMICS_FIELDS_PER_SAMPLE: usize = 25;
+
 /// The joint torques, foot wrenches and CoPs of a plan or a trajectory.
-pub fn inverse_dynamics(req: InverseDynamicsRequest) -> Result<InverseDynamicsResponse, Problem> {
+pub fn inverse_dynamics(req: InverseDynamicsRequest, ctx: &Ctx) -> Result<InverseDynamicsResponse, Problem> {
     let g = gravity(req.gravity_mps2)?;
     let params = req.contact.unwrap_or_default().params("/contact")?;
-    let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref())?;
-    let d = solve_dynamics(&m, &params, g)?;
+    let per_sample = |model: &Model| model.nq() + DYNAMICS_FIELDS_PER_SAMPLE;
+    let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref(), &per_sample, ctx.cancel)?;
+    let d = solve_dynamics(&m, &params, g, ctx.cancel)?;
     let model = &m.model;
     let nq = d.nq;
     Ok(InverseDynamicsResponse {

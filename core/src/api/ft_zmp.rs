@@ -2,7 +2,10 @@
 //! → each foot's centre of pressure, the combined ZMP and, with μ, the
 //! friction-cone check; from JSON or from CSV (one row per sample).
 
+use super::Ctx;
+use super::cancel::{Cancel, Cancelled};
 use super::kinematics::finite_origin;
+use super::limits::{MAX_OUTPUT_VALUES, check_output, output_values};
 use super::model::Origin;
 use super::problem::{Problem, ProblemKind};
 use crate::model::Side;
@@ -166,8 +169,25 @@ fn ft_problem(e: FtZmpError, at: &str) -> Problem {
     Problem::invalid(at, e.to_string())
 }
 
+/// Numbers per sample of an F/T ZMP reply: t, both CoPs and normal forces,
+/// the ZMP and the loaded feet; with `mu`, each foot's friction margin and
+/// utilisation besides.
+fn ft_fields_per_sample(mu: bool) -> usize {
+    12 + if mu { 4 } else { 0 }
+}
+
+/// Checks the reply of `n` samples against the output cap.
+fn check_ft_output(n: usize, mu: bool, at: &str) -> Result<(), Problem> {
+    let per = ft_fields_per_sample(mu);
+    check_output(
+        output_values(n, per, 0),
+        at,
+        &format!("{n} samples × {per} numbers: give at most {} samples", MAX_OUTPUT_VALUES / per),
+    )
+}
+
 /// Computes CoPs and the ZMP from JSON readings.
-pub fn ft_zmp(req: FtZmpRequest) -> Result<FtZmpResponse, Problem> {
+pub fn ft_zmp(req: FtZmpRequest, ctx: &Ctx) -> Result<FtZmpResponse, Problem> {
     let setup = req.setup.unwrap_or(FtSetup {
         left_sensor: Origin::default(),
         right_sensor: Origin::default(),
@@ -181,9 +201,11 @@ pub fn ft_zmp(req: FtZmpRequest) -> Result<FtZmpResponse, Problem> {
     if n == 0 || n > MAX_FT_SAMPLES {
         return Err(Problem::invalid("/readings", format!("{n} samples; give 1 to {MAX_FT_SAMPLES}")));
     }
+    check_ft_output(n, setup.mu.is_some(), "/readings")?;
     let soles = [iso(&setup.left_sole, "/setup/left_sole")?, iso(&setup.right_sole, "/setup/right_sole")?];
     let mut readings = Vec::with_capacity(n);
     for (k, r) in req.readings.iter().enumerate() {
+        ctx.cancel.check()?;
         let mut pair = [
             FootReading { sole_in_world: soles[0], wrench: zero() },
             FootReading { sole_in_world: soles[1], wrench: zero() },
@@ -203,7 +225,7 @@ pub fn ft_zmp(req: FtZmpRequest) -> Result<FtZmpResponse, Problem> {
         }
         readings.push(pair);
     }
-    compute(&setup, &readings, "/setup")
+    compute(&setup, &readings, "/setup", ctx.cancel)
 }
 
 fn zero() -> Wrench {
@@ -211,7 +233,16 @@ fn zero() -> Wrench {
 }
 
 /// The common computation for JSON and CSV input.
-fn compute(setup: &FtSetup, readings: &[[FootReading; 2]], at: &str) -> Result<FtZmpResponse, Problem> {
+///
+/// Polls `cancel` between the stages and per sample of the friction check;
+/// the ZMP series itself (about 100 ns a sample, 20 ms at the cap) is not
+/// interrupted.
+fn compute(
+    setup: &FtSetup,
+    readings: &[[FootReading; 2]],
+    at: &str,
+    cancel: &Cancel,
+) -> Result<FtZmpResponse, Problem> {
     if !(setup.threshold_n.is_finite() && setup.threshold_n > 0.0) {
         return Err(Problem::invalid(format!("{at}/threshold_n"), "must be a finite number > 0"));
     }
@@ -228,7 +259,9 @@ fn compute(setup: &FtSetup, readings: &[[FootReading; 2]], at: &str) -> Result<F
         ],
         threshold: setup.threshold_n,
     };
+    cancel.check()?;
     let series = zmp_series(&sensors, readings).map_err(|e| ft_problem(e, at))?;
+    cancel.check()?;
     let n = series.len();
     let cop = |l: &FootLoad| l.cop().map(|c| [c.point.x, c.point.y, c.point.z]);
     let normal = |l: &FootLoad| match l {
@@ -236,7 +269,7 @@ fn compute(setup: &FtSetup, readings: &[[FootReading; 2]], at: &str) -> Result<F
         FootLoad::Unloaded { normal_force } => *normal_force,
     };
     let friction = setup.mu.map(|mu| {
-        [Side::Left, Side::Right].map(|side| {
+        [Side::Left, Side::Right].map(|side| -> Result<FrictionOut, Cancelled> {
             let i = if side == Side::Left { 0 } else { 1 };
             let mut out = FrictionOut {
                 margin_n: Vec::with_capacity(n),
@@ -245,6 +278,7 @@ fn compute(setup: &FtSetup, readings: &[[FootReading; 2]], at: &str) -> Result<F
                 worst_margin_n: None,
             };
             for s in &series {
+                cancel.check()?;
                 let check = s.feet[i].cop().and_then(|c| friction_check(&c.force, &c.normal, mu).ok());
                 match check {
                     Some(c) if c.verdict != FrictionVerdict::NoContact => {
@@ -261,9 +295,13 @@ fn compute(setup: &FtSetup, readings: &[[FootReading; 2]], at: &str) -> Result<F
                     }
                 }
             }
-            out
+            Ok(out)
         })
     });
+    let friction = match friction {
+        Some([left, right]) => Some([left?, right?]),
+        None => None,
+    };
     Ok(FtZmpResponse {
         samples: n,
         t_s: (0..n).map(|k| k as f64 * setup.dt_s).collect(),
@@ -333,7 +371,7 @@ const POSE_COLUMNS: [&str; 3] = ["x_m", "y_m", "yaw_rad"];
 /// `right_fx_n … right_mz_nm` (a foot without its six columns is unloaded),
 /// and optionally `left_x_m, left_y_m, left_yaw_rad` (and right) for sole
 /// poses that change per sample. Lines starting with `#` are skipped.
-pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery) -> Result<FtZmpResponse, Problem> {
+pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpResponse, Problem> {
     let csv_error =
         |line: usize, msg: String| Problem::field(ProblemKind::InvalidRequest, "", format!("CSV line {line}: {msg}"));
     let mut lines = csv.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
@@ -390,6 +428,7 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery) -> Result<FtZmpResponse, Proble
     let mut readings = Vec::new();
     let mut times = Vec::new();
     for (i, line) in lines {
+        ctx.cancel.check()?;
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
         if cells.len() != names.len() {
             return Err(csv_error(i + 1, format!("{} values for {} columns", cells.len(), names.len())));
@@ -442,7 +481,8 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery) -> Result<FtZmpResponse, Proble
         }
         setup.dt_s = dt;
     }
-    let mut out = compute(&setup, &readings, "")?;
+    check_ft_output(readings.len(), setup.mu.is_some(), "")?;
+    let mut out = compute(&setup, &readings, "", ctx.cancel)?;
     if !times.is_empty() {
         out.t_s = times;
     }

@@ -2,9 +2,11 @@
 //! generator → the walking pattern, its diagnostics and, on request, the
 //! joint trajectories; as JSON or as CSV (one row per sample).
 
+use super::cancel::{Cancel, cancelled};
+use super::limits::{MAX_ZMP_QP_SAMPLES, check_com_ik_work, check_output, output_values};
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
-use super::{Clock, Warning};
+use super::{Ctx, Warning};
 use crate::gait::extended_capture_point::EcpParams;
 use crate::gait::footsteps::{FootPlacement, FootstepPlan, Step, WalkParameters};
 use crate::gait::joints::{ComIkSettings, JointTrajectory, JointTrajectoryError, joint_trajectory};
@@ -202,7 +204,9 @@ pub struct ComIkIn {
     /// CCGD pelvis step a (m), default 0.001.
     #[serde(default)]
     pub step_m: Option<f64>,
-    /// Iteration cap per sample: default 20 (newton), 10,000 (ccgd).
+    /// Iteration cap per sample: default 20 (newton), 500 (ccgd). Bounded
+    /// with the number of samples (or targets) by the CoM IK work cap (see
+    /// Limits in the API description).
     #[serde(default)]
     pub max_iterations: Option<usize>,
 }
@@ -648,6 +652,18 @@ fn prepare(req: &GaitPlanRequest) -> Result<(FootstepPlan, GaitSettings), Proble
             ),
         ));
     }
+    if matches!(req.generator, GeneratorIn::ZmpQp { .. }) && plan.end / req.dt_s >= MAX_ZMP_QP_SAMPLES as f64 {
+        return Err(Problem::invalid(
+            samples_pointer(req),
+            format!(
+                "a {} s plan at dt = {} s has {} samples; the zmp_qp generator takes at most {MAX_ZMP_QP_SAMPLES} \
+                 (its solver's set-up and iterations cannot be interrupted; plan fewer steps or increase dt_s)",
+                plan.end,
+                req.dt_s,
+                (plan.end / req.dt_s).round() + 1.0
+            ),
+        ));
+    }
     let generator = match &req.generator {
         GeneratorIn::Lipm => Generator::Lipm,
         GeneratorIn::CapturePoint => Generator::CapturePoint,
@@ -680,6 +696,55 @@ fn prepare(req: &GaitPlanRequest) -> Result<(FootstepPlan, GaitSettings), Proble
     ))
 }
 
+/// The field that sets a plan's length: `/walk/steps` or `/footsteps`.
+fn samples_pointer(req: &GaitPlanRequest) -> &'static str {
+    if req.walk.is_some() { "/walk/steps" } else { "/footsteps" }
+}
+
+/// Samples of a checked plan of `end` seconds at `dt` (as the timeline
+/// counts them).
+fn plan_samples(end: f64, dt: f64) -> usize {
+    (end / dt).round() as usize + 1
+}
+
+/// Numbers in a gait plan's reply, per sample: t, support, CoM position,
+/// velocity and acceleration, both ZMPs, the margin, the capture point and
+/// both feet.
+pub(crate) const PLAN_FIELDS_PER_SAMPLE: usize = 26;
+
+/// Numbers per sample of a joint trajectory in a reply: q, q̇, q̈ per joint,
+/// the base position and yaw, the CoM reached, its residual and the
+/// iteration count.
+pub(crate) fn joint_fields_per_sample(model: &Model) -> usize {
+    3 * model.nq() + 9
+}
+
+/// Numbers per support phase of a plan's reply, at most: its fields, its
+/// polygon (both soles' vertices), and a segment or a transfer.
+fn phase_fields(model: &Model) -> usize {
+    let vertices: usize = model.feet().iter().map(|f| f.polygon.len()).sum();
+    6 + 2 * vertices + 14
+}
+
+/// Checks the reply of `req` (with joint trajectories when `joints`)
+/// against [`super::limits::MAX_OUTPUT_VALUES`] before anything is solved.
+fn check_plan_output(req: &GaitPlanRequest, plan: &FootstepPlan, model: &Model, joints: bool) -> Result<(), Problem> {
+    let samples = plan_samples(plan.end, req.dt_s);
+    let per_sample = PLAN_FIELDS_PER_SAMPLE + if joints { joint_fields_per_sample(model) } else { 0 };
+    let phases = 2 * plan.steps.len() + 1;
+    let fixed = phases * phase_fields(model) + plan.steps.len() * 6;
+    let most = super::limits::MAX_OUTPUT_VALUES.saturating_sub(fixed) / per_sample;
+    check_output(
+        output_values(samples, per_sample, fixed),
+        samples_pointer(req),
+        &format!(
+            "{samples} samples × {per_sample} numbers{}: plan fewer steps or increase dt_s (at most {most} samples{})",
+            if joints { " (with the joint trajectories)" } else { "" },
+            if joints { ", or leave out com_ik" } else { "" }
+        ),
+    )
+}
+
 fn many(problems: impl Iterator<Item = (String, String)>) -> Problem {
     let errors: Vec<_> = problems.map(|(pointer, message)| super::FieldError { pointer, message }).collect();
     let mut p =
@@ -694,6 +759,9 @@ fn gait_problem(e: GaitError, req: &GaitPlanRequest) -> Problem {
         if req.walk.is_some() { "/walk/step_length_m".to_string() } else { format!("/footsteps/steps/{k}/x_m") }
     };
     match e {
+        GaitError::Cancelled | GaitError::Preview(PreviewError::Cancelled) | GaitError::Qp(ZmpQpError::Cancelled) => {
+            cancelled()
+        }
         GaitError::Timeline(TimelineError::BadDt(dt)) => Problem::invalid("/dt_s", format!("dt = {dt} s must be > 0")),
         GaitError::Timeline(TimelineError::TooManySamples { samples }) => {
             Problem::invalid("/dt_s", format!("{samples} samples; at most {MAX_PLAN_SAMPLES} are allowed"))
@@ -761,33 +829,75 @@ fn gait_problem(e: GaitError, req: &GaitPlanRequest) -> Problem {
     }
 }
 
+/// A check of a reply's size against [`super::limits::MAX_OUTPUT_VALUES`],
+/// given the model, the footstep plan and its number of samples; its
+/// problem's pointers are relative to the gait request.
+pub(crate) type ReplyCheck<'a> = &'a dyn Fn(&Model, &FootstepPlan, usize) -> Result<(), Problem>;
+
 /// The model, settings and solved pattern of a gait request (without
-/// joint trajectories).
-pub(crate) fn solve_request(req: &GaitPlanRequest) -> Result<(Cow<'static, Model>, GaitSettings, SolvedGait), Problem> {
+/// joint trajectories). Before solving it checks the caps: the CoM IK work
+/// of `ik` (the settings of the joint trajectory the caller will compute,
+/// and the pointer of their field), and the caller's reply size
+/// (`reply`). Polls `cancel`.
+pub(crate) fn solve_request(
+    req: &GaitPlanRequest,
+    ik: Option<(&ComIkSettings, &str)>,
+    reply: ReplyCheck,
+    cancel: &Cancel,
+) -> Result<(Cow<'static, Model>, GaitSettings, SolvedGait), Problem> {
     let model = req.robot.resolve("/robot")?;
     let (plan, settings) = prepare(req)?;
-    let solved = solve(&model, &plan, &settings).map_err(|e| gait_problem(e, req))?;
+    let samples = plan_samples(plan.end, req.dt_s);
+    if let Some((ik, at)) = ik {
+        check_com_ik_work(samples, ik, &model, at, samples_pointer(req), "samples")?;
+    }
+    reply(&model, &plan, samples)?;
+    let solved = solve(&model, &plan, &settings, cancel).map_err(|e| gait_problem(e, req))?;
     Ok((model, settings, solved))
 }
 
+/// A [`ReplyCheck`] for `per_sample(model)` numbers per sample of `req`'s
+/// plan (plus `fixed`), pointing at the field that sets its length.
+pub(crate) fn per_sample_reply<'a>(
+    req: &'a GaitPlanRequest,
+    per_sample: &'a dyn Fn(&Model) -> usize,
+    fixed: usize,
+) -> impl Fn(&Model, &FootstepPlan, usize) -> Result<(), Problem> + 'a {
+    move |model, _, samples| {
+        let per = per_sample(model).max(1);
+        check_output(
+            output_values(samples, per, fixed),
+            samples_pointer(req),
+            &format!(
+                "{samples} samples × {per} numbers: plan fewer steps or increase dt_s (at most {} samples)",
+                super::limits::MAX_OUTPUT_VALUES.saturating_sub(fixed) / per
+            ),
+        )
+    }
+}
+
 /// Plans a gait.
-pub fn gait_plan(req: GaitPlanRequest, clock: &dyn Clock) -> Result<GaitPlanResponse, Problem> {
-    let started = clock.now_s();
+pub fn gait_plan(req: GaitPlanRequest, ctx: &Ctx) -> Result<GaitPlanResponse, Problem> {
+    let started = ctx.clock.now_s();
     let ik = req.com_ik.map(|c| c.settings("/com_ik").map(|s| (c.method, s))).transpose()?;
-    let (model, settings, solved) = solve_request(&req)?;
+    let with_joints = ik.is_some();
+    let reply = |model: &Model, plan: &FootstepPlan, _: usize| check_plan_output(&req, plan, model, with_joints);
+    let (model, settings, solved) = solve_request(&req, ik.as_ref().map(|(_, s)| (s, "/com_ik")), &reply, ctx.cancel)?;
     let joints = match ik {
         Some((method, s)) => {
-            let traj = joint_trajectory(&model, &solved.pattern, &s).map_err(|e| ik_problem(e, settings.dt))?;
+            let traj =
+                joint_trajectory(&model, &solved.pattern, &s, ctx.cancel).map_err(|e| ik_problem(e, settings.dt))?;
             Some((method, traj))
         }
         None => None,
     };
-    Ok(response(&model, &settings, solved, joints, clock.now_s() - started))
+    Ok(response(&model, &settings, solved, joints, ctx.clock.now_s() - started))
 }
 
 /// The problem for a joint trajectory that cannot be computed.
 pub(crate) fn ik_problem(e: JointTrajectoryError, dt: f64) -> Problem {
     match e {
+        JointTrajectoryError::Cancelled => cancelled(),
         JointTrajectoryError::Setup(e) => {
             Problem::field(ProblemKind::Infeasible, "/com_ik", format!("CoM IK cannot be set up for this robot: {e}"))
         }
@@ -978,8 +1088,8 @@ fn response(
 
 /// The plan as CSV: a header of unit-suffixed column names, then one row
 /// per sample.
-pub fn gait_plan_csv(req: GaitPlanRequest, clock: &dyn Clock) -> Result<String, Problem> {
-    let r = gait_plan(req, clock)?;
+pub fn gait_plan_csv(req: GaitPlanRequest, ctx: &Ctx) -> Result<String, Problem> {
+    let r = gait_plan(req, ctx)?;
     super::json::finite(&r)?;
     let tr = &r.trajectory;
     let mut out = String::with_capacity(r.samples * 300);
@@ -998,6 +1108,7 @@ pub fn gait_plan_csv(req: GaitPlanRequest, clock: &dyn Clock) -> Result<String, 
     out.push('\n');
     use std::fmt::Write;
     for k in 0..r.samples {
+        ctx.cancel.check()?;
         let support = match tr.support[k] {
             SupportName::Double => "double",
             SupportName::Left => "left",

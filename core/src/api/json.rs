@@ -8,7 +8,10 @@
 //! - [`reply`]: result → [`Reply`], refusing to send a response that holds
 //!   a NaN or an infinity (serde_json would silently write `null`): such a
 //!   response becomes a 422 `numerical_failure` pointing at the value.
+//! - [`call`]: parse, run an operation with its [`Ctx`], reply.
 
+use super::Ctx;
+use super::cancel::{Cancel, Cancelled, cancelled};
 use super::problem::{Problem, ProblemKind, pointer_token};
 use serde::de::DeserializeOwned;
 use serde::ser::{self, Serialize};
@@ -67,21 +70,22 @@ pub fn parse<T: DeserializeOwned>(body: &[u8]) -> Result<T, Problem> {
     Ok(value)
 }
 
-/// Runs `op` on the parsed `body` and serialises the outcome.
-pub fn call<Req, Resp>(body: &[u8], op: impl FnOnce(Req) -> Result<Resp, Problem>) -> Reply
+/// Runs `op` on the parsed `body` with `ctx` and serialises the outcome
+/// (the serialisation, too, stops once `ctx.cancel` is set).
+pub fn call<Req, Resp>(body: &[u8], ctx: &Ctx, op: impl FnOnce(Req, &Ctx) -> Result<Resp, Problem>) -> Reply
 where
     Req: DeserializeOwned,
     Resp: Serialize,
 {
-    reply(parse(body).and_then(op))
+    reply_until(parse(body).and_then(|req| op(req, ctx)), ctx.cancel)
 }
 
-/// Runs `op` on the parsed `body`; its text result is a CSV reply.
-pub fn call_csv<Req>(body: &[u8], op: impl FnOnce(Req) -> Result<String, Problem>) -> Reply
+/// Runs `op` on the parsed `body` with `ctx`; its text result is a CSV reply.
+pub fn call_csv<Req>(body: &[u8], ctx: &Ctx, op: impl FnOnce(Req, &Ctx) -> Result<String, Problem>) -> Reply
 where
     Req: DeserializeOwned,
 {
-    match parse(body).and_then(op) {
+    match parse(body).and_then(|req| op(req, ctx)) {
         Ok(text) => Reply { status: 200, content_type: CSV, body: text },
         Err(p) => problem_reply(p),
     }
@@ -101,14 +105,58 @@ pub fn finite<T: Serialize>(value: &T) -> Result<(), Problem> {
 
 /// Serialises a result, checking that no non-finite number leaves.
 pub fn reply<T: Serialize>(result: Result<T, Problem>) -> Reply {
+    reply_until(result, Cancel::never())
+}
+
+/// [`reply`], giving up with the cancelled problem (503 `solve_timeout`)
+/// once `cancel` is set: a reply at [`super::limits::MAX_OUTPUT_VALUES`]
+/// is some 40 MB of JSON, whose writing is polled every
+/// [`SERIALISE_POLL_BYTES`].
+pub fn reply_until<T: Serialize>(result: Result<T, Problem>, cancel: &Cancel) -> Reply {
     let problem = match result.and_then(|v| finite(&v).map(|()| v)) {
-        Ok(value) => match serde_json::to_string(&value) {
-            Ok(body) => return Reply { status: 200, content_type: "application/json", body },
-            Err(e) => Problem::new(ProblemKind::Internal, format!("response serialisation failed: {e}")),
-        },
+        Ok(value) => {
+            let mut out = PollingWriter { bytes: Vec::new(), cancel, unpolled: 0 };
+            match serde_json::to_writer(&mut out, &value) {
+                Ok(()) => match String::from_utf8(out.bytes) {
+                    Ok(body) => return Reply { status: 200, content_type: "application/json", body },
+                    Err(e) => Problem::new(ProblemKind::Internal, format!("response serialisation failed: {e}")),
+                },
+                Err(_) if cancel.is_cancelled() => cancelled(),
+                Err(e) => Problem::new(ProblemKind::Internal, format!("response serialisation failed: {e}")),
+            }
+        }
         Err(p) => p,
     };
     problem_reply(problem)
+}
+
+/// How much JSON is written between two polls of the cancel token \[bytes\]:
+/// 1 MiB, well under a millisecond of serde_json's writing.
+pub const SERIALISE_POLL_BYTES: usize = 1 << 20;
+
+/// A `Vec` writer that fails once its token is set.
+struct PollingWriter<'a> {
+    bytes: Vec<u8>,
+    cancel: &'a Cancel,
+    unpolled: usize,
+}
+
+impl std::io::Write for PollingWriter<'_> {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.unpolled += buf.len();
+        if self.unpolled >= SERIALISE_POLL_BYTES {
+            self.unpolled = 0;
+            if self.cancel.is_cancelled() {
+                return Err(std::io::Error::other(Cancelled));
+            }
+        }
+        self.bytes.extend_from_slice(buf);
+        Ok(buf.len())
+    }
+
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
 }
 
 /// A problem as a reply.

@@ -1,9 +1,9 @@
 //! `POST /v1/kinematics/forward`: frames, centre of mass, CoM Jacobian,
 //! feet and support polygon for one configuration.
 
-use super::Warning;
 use super::model::{Origin, RobotRef, SideName};
 use super::problem::{Problem, pointer_token};
+use super::{Ctx, Warning};
 use crate::kinematics::{center_of_mass, com_jacobian, forward_kinematics as fk};
 use crate::model::{Data, Model, Side};
 use crate::stability::support_polygon::SupportPolygon;
@@ -206,8 +206,9 @@ pub(crate) fn finite_origin(origin: &Origin, pointer: &str) -> Result<Isometry3<
 }
 
 /// Evaluates forward kinematics, the centre of mass and, on request, its
-/// Jacobian and the support polygon.
-pub fn forward_kinematics(req: ForwardKinematicsRequest) -> Result<ForwardKinematicsResponse, Problem> {
+/// Jacobian and the support polygon. One configuration: `ctx` is taken for
+/// uniformity, not polled.
+pub fn forward_kinematics(req: ForwardKinematicsRequest, _ctx: &Ctx) -> Result<ForwardKinematicsResponse, Problem> {
     let model = req.robot.resolve("/robot")?;
     let model: &Model = &model;
     let mut warnings = Vec::new();

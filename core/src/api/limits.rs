@@ -1,6 +1,43 @@
-//! Caps on request sizes, enforced by `core::api` and documented in the
-//! OpenAPI spec. They bound the work one request can cause; the server adds
-//! its own body-size, concurrency and time limits on top.
+//! Caps on requests, enforced by `core::api` and documented in the OpenAPI
+//! spec. They bound the work one request can cause and the size of its
+//! reply; the server adds its own body-size, concurrency and time limits on
+//! top, and stops a solve past its deadline through the request's
+//! [`super::Cancel`] token.
+//!
+//! # Sizes, work and time
+//!
+//! Sizes are capped where they are parsed (samples, targets, steps, model
+//! items: the constants below and beside their operations). Where the work
+//! is not proportional to the size, it has a cap of its own, checked before
+//! solving from the request's own numbers:
+//!
+//! - CoM IK (`com_ik`, and every gait plan with `com_ik`, which the
+//!   multibody ZMP, inverse dynamics and sizing of a plan run with Newton):
+//!   [`MAX_COM_IK_WORK`] over targets × iteration cap × the cost of an
+//!   iteration on the robot.
+//! - The ZMP QP: [`MAX_ZMP_QP_SAMPLES`], which bounds its solver's set-up
+//!   and iterations, neither of which a cancel can interrupt.
+//! - The reply: [`MAX_OUTPUT_VALUES`].
+//!
+//! The rest is linear in capped sizes. Measured at the caps (release build,
+//! single-threaded, on the 2-core development machine shared with other
+//! work, so ±50 %): preview control with a 60,000-sample plan and a 400 s
+//! horizon 2.0 s (its preview sum, O(samples × horizon), is bounded by
+//! samples² / 2); inverse dynamics and sizing of a 58,401-sample FORREST
+//! plan 2.1–2.3 s; `zmp-check` of 1,000,000 points against a 256-vertex
+//! polygon 2.0 s; F/T ZMP of 200,000 readings 1.0 s; the parallelogram gait
+//! of 100 steps at 100,000 samples 0.9 s.
+//!
+//! # Stopping
+//!
+//! A solve stops within about 50 ms of its token being set for any request
+//! these caps allow: every long loop polls the token once per sample or
+//! iteration, and the slowest step between two polls is one iteration (or
+//! the set-up) of the ZMP QP at [`MAX_ZMP_QP_SAMPLES`].
+
+use super::problem::Problem;
+use crate::gait::joints::ComIkSettings;
+use crate::model::Model;
 
 /// Most links in a model.
 pub const MAX_LINKS: usize = 256;
@@ -15,3 +52,174 @@ pub const MAX_POLYGON_VERTICES: usize = 64;
 pub const MAX_URDF_BYTES: usize = 1_500_000;
 /// Default cap on a request body the server accepts (bytes).
 pub const DEFAULT_MAX_BODY_BYTES: usize = 2 * 1024 * 1024;
+
+/// Most CoM IK work one request may ask for, in link-evaluations: the
+/// targets (or plan samples) × the evaluations each may take at its
+/// iteration cap × the links one evaluation costs ([`com_ik_work`]).
+///
+/// An evaluation (both legs' IK, FK, the CoM) costs about as much as FK of
+/// the model's links plus [`COM_IK_LEG_LINKS`]: measured 1.3 µs on FORREST
+/// (13 + 16 = 29 units, 0.046 µs per unit) and 12.6 µs on a 253-link model
+/// (269 units, 0.047 µs per unit), CCGD at a 1 µm step, release build,
+/// single-threaded on the development machine. So the largest request
+/// allowed takes about 450 M × 0.047 µs ≈ 21 s there. The cap admits
+/// Newton's defaults (20 iterations) at the plan's sample cap on the
+/// presets (60,000 × 241 × 29 ≈ 419 M) and CCGD's (500 iterations) on
+/// 20,000 samples.
+pub const MAX_COM_IK_WORK: u64 = 450_000_000;
+
+/// What the two legs' IK adds to a CoM IK evaluation, in links of FK
+/// (measured: see [`MAX_COM_IK_WORK`]).
+pub const COM_IK_LEG_LINKS: u64 = 16;
+
+/// Most samples of a plan with the `zmp_qp` generator (20 s at 5 ms). A
+/// cancel waits for Clarabel's set-up or one interior-point iteration,
+/// neither of which can be interrupted, and both grow with the samples:
+/// measured (release, the development machine) 38 ms set-up and 10 ms per
+/// iteration at 2,361 samples, 100 ms and 43 ms at 8,361, 306 ms and
+/// 139 ms at 20,361. At 4,000 samples the set-up takes about 50 ms, the
+/// bound every solve is held to ([`super::cancel`]).
+pub const MAX_ZMP_QP_SAMPLES: usize = 4_000;
+
+/// Most numbers one reply may hold: every value of every series (samples ×
+/// fields), checked before solving from the request's own sizes, so that
+/// no request makes the server write (and a client parse) an unbounded
+/// document. 2.5 million numbers are about 40 MB of JSON (a gait plan's
+/// numbers take 16 bytes each with their separators: 67 MB for 4.15
+/// million measured), written in about 0.1 s. Every preset example and
+/// golden case is far below it (the largest, a FORREST walk with joint
+/// trajectories, holds about 60,000); a 290-step walk with CoM IK (58,401
+/// samples × 71 fields) is over it.
+pub const MAX_OUTPUT_VALUES: usize = 2_500_000;
+
+/// CoM IK evaluations one target may take at `settings`' iteration cap:
+/// CCGD evaluates once per iteration; a Newton iteration evaluates up to
+/// `max_halvings + 1` trial steps and builds `J_eff`, which costs about one
+/// more; both evaluate the start once.
+pub fn com_ik_evaluations(settings: &ComIkSettings) -> u64 {
+    let per_iteration = match settings {
+        ComIkSettings::Ccgd(_) => 1,
+        ComIkSettings::Newton(c) => c.max_halvings as u64 + 2,
+    };
+    1 + max_iterations(settings) as u64 * per_iteration
+}
+
+/// The CoM IK work of `targets` solves at `settings` on `model`
+/// ([`MAX_COM_IK_WORK`]'s units).
+pub fn com_ik_work(targets: usize, settings: &ComIkSettings, model: &Model) -> u64 {
+    (targets as u64).saturating_mul(com_ik_evaluations(settings)).saturating_mul(link_cost(model))
+}
+
+fn link_cost(model: &Model) -> u64 {
+    model.bodies().len() as u64 + COM_IK_LEG_LINKS
+}
+
+fn max_iterations(settings: &ComIkSettings) -> usize {
+    match settings {
+        ComIkSettings::Ccgd(c) => c.max_iterations,
+        ComIkSettings::Newton(c) => c.max_iterations,
+    }
+}
+
+/// Checks [`MAX_COM_IK_WORK`] for `targets` CoM IK solves at `settings` on
+/// `model`. Over the cap, the problem points at `{ik}/max_iterations` with
+/// the range that fits, or at `targets_at` when not even one iteration per
+/// target fits; `targets_what` names the targets ("CoM targets", "samples").
+pub fn check_com_ik_work(
+    targets: usize,
+    settings: &ComIkSettings,
+    model: &Model,
+    ik: &str,
+    targets_at: &str,
+    targets_what: &str,
+) -> Result<(), Problem> {
+    let work = com_ik_work(targets, settings, model);
+    if work <= MAX_COM_IK_WORK {
+        return Ok(());
+    }
+    let links = model.bodies().len();
+    let per_iteration = com_ik_evaluations(settings).saturating_sub(1) / max_iterations(settings).max(1) as u64;
+    let per_target_budget = MAX_COM_IK_WORK / (targets.max(1) as u64 * link_cost(model));
+    let fitting = per_target_budget.saturating_sub(1) / per_iteration.max(1);
+    let method = match settings {
+        ComIkSettings::Ccgd(_) => "CCGD",
+        ComIkSettings::Newton(_) => "Newton",
+    };
+    let what = format!(
+        "{targets} {targets_what} × {} {method} iterations on a {links}-link robot are {work} units of CoM IK work, \
+         over the cap of {MAX_COM_IK_WORK} (targets × evaluations at the iteration cap × (links + {COM_IK_LEG_LINKS}))",
+        max_iterations(settings)
+    );
+    if fitting >= 1 {
+        Err(Problem::invalid(format!("{ik}/max_iterations"), format!("{what}; give max_iterations 1 to {fitting}")))
+    } else {
+        let most = MAX_COM_IK_WORK / ((1 + per_iteration) * link_cost(model));
+        Err(Problem::invalid(targets_at, format!("{what}; give at most {most} {targets_what}")))
+    }
+}
+
+/// Checks [`MAX_OUTPUT_VALUES`]: `values` numbers in the reply, the
+/// problem pointing at `at`, the field to shrink; `how` says how (a
+/// clause: "plan fewer steps or a larger dt_s").
+pub fn check_output(values: usize, at: &str, how: &str) -> Result<(), Problem> {
+    if values <= MAX_OUTPUT_VALUES {
+        return Ok(());
+    }
+    Err(Problem::invalid(
+        at,
+        format!(
+            "the reply would hold {values} numbers, over the cap of {MAX_OUTPUT_VALUES} numbers (about 40 MB of JSON) \
+             per reply; {how}"
+        ),
+    ))
+}
+
+/// `samples × per_sample + fixed`, saturating: the numbers in a reply of
+/// per-sample series.
+pub fn output_values(samples: usize, per_sample: usize, fixed: usize) -> usize {
+    samples.saturating_mul(per_sample).saturating_add(fixed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kinematics::com_ik::{CcgdConfig, NewtonConfig};
+    use crate::model::presets::preset;
+
+    /// The documented fits: Newton's defaults at the plan cap on both
+    /// presets, CCGD's defaults on 20,000 samples; and the pointers and
+    /// ranges of the rejections.
+    #[test]
+    fn com_ik_work_admits_the_defaults_and_names_the_field_to_shrink() {
+        let newton = ComIkSettings::Newton(NewtonConfig::default());
+        let ccgd = ComIkSettings::Ccgd(CcgdConfig::default());
+        for id in ["forrest", "itu-biped"] {
+            let m = preset(id).unwrap();
+            assert_eq!(com_ik_work(1, &newton, m), 241 * (m.bodies().len() as u64 + 16));
+            check_com_ik_work(60_000, &newton, m, "/ik", "/com_m", "CoM targets").unwrap();
+            check_com_ik_work(20_000, &ccgd, m, "/ik", "/com_m", "CoM targets").unwrap();
+        }
+        let m = preset("forrest").unwrap();
+        let p = check_com_ik_work(60_000, &ccgd, m, "/com_ik", "/dt_s", "samples").unwrap_err();
+        assert_eq!(p.errors[0].pointer, "/com_ik/max_iterations", "{}", p.detail);
+        // 450e6 / (60,000 × 29) = 258 evaluations: the start and 257 iterations.
+        assert!(p.detail.ends_with("give max_iterations 1 to 257"), "{}", p.detail);
+        let fits = ComIkSettings::Ccgd(CcgdConfig { max_iterations: 257, ..CcgdConfig::default() });
+        check_com_ik_work(60_000, &fits, m, "/com_ik", "/dt_s", "samples").unwrap();
+        let over = ComIkSettings::Ccgd(CcgdConfig { max_iterations: 258, ..CcgdConfig::default() });
+        assert!(check_com_ik_work(60_000, &over, m, "/com_ik", "/dt_s", "samples").is_err());
+        // Not even one iteration per target: the targets are the field.
+        let p = check_com_ik_work(10_000_000, &newton, m, "/ik", "/com_m", "CoM targets").unwrap_err();
+        assert_eq!(p.errors[0].pointer, "/com_m", "{}", p.detail);
+        assert!(p.detail.ends_with("give at most 1193633 CoM targets"), "{}", p.detail);
+    }
+
+    #[test]
+    fn the_output_cap_names_the_field_and_the_cap() {
+        check_output(MAX_OUTPUT_VALUES, "/com_m", "give fewer targets").unwrap();
+        let p = check_output(MAX_OUTPUT_VALUES + 1, "/com_m", "give fewer targets").unwrap_err();
+        assert_eq!((p.status, p.errors[0].pointer.as_str()), (422, "/com_m"));
+        assert!(p.detail.contains("2500001 numbers") && p.detail.contains("cap of 2500000"), "{}", p.detail);
+        assert_eq!(output_values(usize::MAX, 2, 1), usize::MAX);
+    }
+}

@@ -3,6 +3,12 @@
 //! shells around these functions (DESIGN.md, invariant 3), and both use
 //! [`json::call`] so that the same request gives the same bytes back.
 //!
+//! Every POST operation is `fn(request, &Ctx) -> Result<Response, Problem>`:
+//! the [`Ctx`] carries the caller's [`Clock`] (for the reported solve
+//! times) and its [`Cancel`] token (polled by every long loop; a cancelled
+//! solve returns 503 `solve_timeout`). Callers without either use
+//! [`Ctx::detached`]. GET operations take no context.
+//!
 //! Operations:
 //! - [`list_robots`] — `GET /v1/robots`
 //! - [`get_robot`] — `GET /v1/robots/{id}`
@@ -27,6 +33,7 @@
 
 pub mod actuators;
 pub mod balance;
+pub mod cancel;
 pub mod com_ik;
 pub mod drives;
 pub mod dynamics;
@@ -46,6 +53,7 @@ pub mod urdf;
 
 pub use actuators::{ActuatorList, list_actuators};
 pub use balance::{PushRequest, PushResponse, StaticRequest, StaticResponse, push_test, static_check};
+pub use cancel::{Cancel, Cancelled};
 pub use com_ik::{ComIkRequest, ComIkResponse, com_ik};
 pub use drives::{DriveEvaluateRequest, DriveEvaluateResponse, evaluate_drive};
 pub use dynamics::{InverseDynamicsRequest, InverseDynamicsResponse, inverse_dynamics};
@@ -105,6 +113,38 @@ pub struct NoClock;
 impl Clock for NoClock {
     fn now_s(&self) -> f64 {
         0.0
+    }
+}
+
+/// What every POST operation gets besides its request: where time comes
+/// from and the token that stops it.
+#[derive(Clone, Copy)]
+pub struct Ctx<'a> {
+    /// The clock the reported solve times are read from.
+    pub clock: &'a dyn Clock,
+    /// Polled by the operation's long loops; once set, the operation
+    /// returns 503 `solve_timeout` at its next poll.
+    pub cancel: &'a Cancel,
+}
+
+impl Ctx<'static> {
+    /// No clock ([`NoClock`]: solve times read 0) and a token that is
+    /// never set ([`Cancel::never`]): for tests, benches and golden cases.
+    pub fn detached() -> Ctx<'static> {
+        Ctx { clock: &NoClock, cancel: Cancel::never() }
+    }
+}
+
+impl<'a> Ctx<'a> {
+    /// A context of `clock` and `cancel`.
+    pub fn new(clock: &'a dyn Clock, cancel: &'a Cancel) -> Ctx<'a> {
+        Ctx { clock, cancel }
+    }
+}
+
+impl std::fmt::Debug for Ctx<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Ctx").field("cancel", self.cancel).finish_non_exhaustive()
     }
 }
 

@@ -2,7 +2,9 @@
 //! by CoM IK) or an explicit joint trajectory. The multibody ZMP, inverse
 //! dynamics and actuator sizing all start here.
 
-use super::gait::{ComIkIn, ComIkMethodIn, GaitPlanRequest, ik_problem, solve_request};
+use super::cancel::{Cancel, Cancelled};
+use super::gait::{ComIkIn, ComIkMethodIn, GaitPlanRequest, ik_problem, per_sample_reply, solve_request};
+use super::limits::{MAX_OUTPUT_VALUES, check_output, output_values};
 use super::model::RobotRef;
 use super::problem::Problem;
 use crate::gait::joints::{differentiate, joint_trajectory};
@@ -112,14 +114,20 @@ impl ResolvedMotion {
 }
 
 /// The motion of `plan` (Newton CoM IK unless its `com_ik` says otherwise)
-/// or of `trajectory`: exactly one must be given.
+/// or of `trajectory`: exactly one must be given. Before anything is
+/// solved, the caller's reply of `reply_per_sample(model)` numbers per
+/// sample is checked against [`super::limits::MAX_OUTPUT_VALUES`], and a
+/// plan's CoM IK work against [`super::limits::MAX_COM_IK_WORK`]. Polls
+/// `cancel` at every sample.
 pub(crate) fn resolve_motion(
     plan: Option<&GaitPlanRequest>,
     trajectory: Option<&JointTrajectoryIn>,
+    reply_per_sample: &dyn Fn(&Model) -> usize,
+    cancel: &Cancel,
 ) -> Result<ResolvedMotion, Problem> {
     match (plan, trajectory) {
-        (Some(plan), None) => from_plan(plan),
-        (None, Some(tr)) => from_trajectory(tr),
+        (Some(plan), None) => from_plan(plan, reply_per_sample, cancel),
+        (None, Some(tr)) => from_trajectory(tr, reply_per_sample, cancel),
         (Some(_), Some(_)) => Err(Problem::invalid("/trajectory", "give either plan or trajectory, not both")),
         (None, None) => {
             Err(Problem::invalid("/plan", "give a gait plan request (plan) or a joint trajectory (trajectory)"))
@@ -127,7 +135,11 @@ pub(crate) fn resolve_motion(
     }
 }
 
-fn from_plan(plan: &GaitPlanRequest) -> Result<ResolvedMotion, Problem> {
+fn from_plan(
+    plan: &GaitPlanRequest,
+    reply_per_sample: &dyn Fn(&Model) -> usize,
+    cancel: &Cancel,
+) -> Result<ResolvedMotion, Problem> {
     let ik = plan.com_ik.unwrap_or(ComIkIn {
         method: ComIkMethodIn::Newton,
         tolerance_m: None,
@@ -135,9 +147,11 @@ fn from_plan(plan: &GaitPlanRequest) -> Result<ResolvedMotion, Problem> {
         max_iterations: None,
     });
     let settings = ik.settings("/plan/com_ik")?;
-    let (model, gait, solved) = solve_request(plan).map_err(|p| p.under("/plan"))?;
-    let joints =
-        joint_trajectory(&model, &solved.pattern, &settings).map_err(|e| ik_problem(e, gait.dt).under("/plan"))?;
+    let reply = per_sample_reply(plan, reply_per_sample, 0);
+    let (model, gait, solved) =
+        solve_request(plan, Some((&settings, "/com_ik")), &reply, cancel).map_err(|p| p.under("/plan"))?;
+    let joints = joint_trajectory(&model, &solved.pattern, &settings, cancel)
+        .map_err(|e| ik_problem(e, gait.dt).under("/plan"))?;
     let pattern = &solved.pattern;
     let support = (0..pattern.timeline.samples).map(|k| pattern.timeline.phase_at(k).support).collect();
     let com = &pattern.com.pos;
@@ -161,12 +175,22 @@ fn from_plan(plan: &GaitPlanRequest) -> Result<ResolvedMotion, Problem> {
     })
 }
 
-fn from_trajectory(tr: &JointTrajectoryIn) -> Result<ResolvedMotion, Problem> {
+fn from_trajectory(
+    tr: &JointTrajectoryIn,
+    reply_per_sample: &dyn Fn(&Model) -> usize,
+    cancel: &Cancel,
+) -> Result<ResolvedMotion, Problem> {
     let model = tr.robot.resolve("/trajectory/robot")?;
     let n = tr.q.len();
     if n > MAX_TRAJECTORY_SAMPLES {
         return Err(Problem::invalid("/trajectory/q", format!("{n} samples; at most {MAX_TRAJECTORY_SAMPLES}")));
     }
+    let per = reply_per_sample(&model).max(1);
+    check_output(
+        output_values(n, per, 0),
+        "/trajectory/q",
+        &format!("{n} samples × {per} numbers: give fewer samples (at most {})", MAX_OUTPUT_VALUES / per),
+    )?;
     let nq = model.nq();
     let mut columns = Vec::with_capacity(tr.joints.len());
     for (i, name) in tr.joints.iter().enumerate() {
@@ -227,7 +251,7 @@ fn from_trajectory(tr: &JointTrajectoryIn) -> Result<ResolvedMotion, Problem> {
                 SupportIn::Right => Support::Single(Side::Right),
             })
             .collect(),
-        None => infer_support(&model, &q, &tr.base_m, &base_yaw),
+        None => infer_support(&model, &q, &tr.base_m, &base_yaw, cancel)?,
     };
     Ok(ResolvedMotion {
         nq,
@@ -248,27 +272,34 @@ fn from_trajectory(tr: &JointTrajectoryIn) -> Result<ResolvedMotion, Problem> {
 /// Per sample, the feet whose soles are within [`CONTACT_HEIGHT_M`] of the
 /// lower one (both when the model has fewer than two feet: the contact
 /// code then says what is missing).
-fn infer_support(model: &Model, q: &[f64], base: &[[f64; 3]], yaw: &[f64]) -> Vec<Support> {
+fn infer_support(
+    model: &Model,
+    q: &[f64],
+    base: &[[f64; 3]],
+    yaw: &[f64],
+    cancel: &Cancel,
+) -> Result<Vec<Support>, Cancelled> {
     let (Some(left), Some(right)) = (model.foot(Side::Left), model.foot(Side::Right)) else {
-        return vec![Support::Double; base.len()];
+        return Ok(vec![Support::Double; base.len()]);
     };
     let nq = model.nq();
     let mut data = Data::new(model);
     (0..base.len())
         .map(|k| {
+            cancel.check()?;
             let [x, y, z] = base[k];
             let pose =
                 Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::from_euler_angles(0.0, 0.0, yaw[k]));
             forward_kinematics(model, &mut data, &pose, &q[k * nq..(k + 1) * nq]);
             let zl = data.frame_placement(model, left.sole_frame).translation.z;
             let zr = data.frame_placement(model, right.sole_frame).translation.z;
-            if (zl - zr).abs() <= CONTACT_HEIGHT_M {
+            Ok(if (zl - zr).abs() <= CONTACT_HEIGHT_M {
                 Support::Double
             } else if zl < zr {
                 Support::Single(Side::Left)
             } else {
                 Support::Single(Side::Right)
-            }
+            })
         })
         .collect()
 }

@@ -11,11 +11,13 @@
 //! centre at the start, fixed to the ground. The slope is > 0 uphill (the
 //! paper's φ is −slope).
 
-use super::Warning;
+use super::cancel::cancelled;
 use super::drives::{ActuatorRef, DriveSpec};
+use super::limits::{MAX_OUTPUT_VALUES, check_output, output_values};
 use super::model::SideName;
 use super::problem::{FieldError, Problem, ProblemKind};
 use super::sizing::{JointLoadsIn, JointSizingIn, SizingRequest, SizingResponse, size_actuators};
+use super::{Ctx, Warning};
 use crate::parallelogram::gait::{GaitParams, GaitSample, gait};
 use crate::parallelogram::loads::{Contact, Efforts, loads};
 use crate::parallelogram::model::PRESET_BASE_HEIGHT_M;
@@ -202,6 +204,7 @@ fn resolve_model(model: &Option<ParallelogramModelIn>) -> Result<ParallelogramMo
 /// request field.
 fn problem(e: ParallelogramError, pointer: &dyn Fn(Quantity) -> Option<&'static str>) -> Problem {
     match &e {
+        ParallelogramError::Cancelled => cancelled(),
         ParallelogramError::InvalidModel { problems } => {
             let mut p = Problem::new(
                 ProblemKind::InvalidModel,
@@ -500,7 +503,10 @@ fn configuration_out(
 }
 
 /// Solves a configuration.
-pub fn parallelogram_configuration(req: ConfigurationRequest) -> Result<ConfigurationResponse, Problem> {
+///
+/// One solve, at most [`crate::parallelogram::slope::EXACT_MAX_ITERATIONS`]
+/// iterations (microseconds): `ctx` is taken for uniformity, not polled.
+pub fn parallelogram_configuration(req: ConfigurationRequest, _ctx: &Ctx) -> Result<ConfigurationResponse, Problem> {
     let model = resolve_model(&req.model)?;
     let support = req.support.into();
     let input = ConfigurationInput {
@@ -555,7 +561,12 @@ pub struct ParallelogramForwardResponse {
 }
 
 /// Forward kinematics (eqs 1–38).
-pub fn parallelogram_forward(req: ParallelogramForwardRequest) -> Result<ParallelogramForwardResponse, Problem> {
+///
+/// Closed form: `ctx` is taken for uniformity, not polled.
+pub fn parallelogram_forward(
+    req: ParallelogramForwardRequest,
+    _ctx: &Ctx,
+) -> Result<ParallelogramForwardResponse, Problem> {
     let model = resolve_model(&req.model)?;
     let c = req.coordinates;
     let q = Coordinates { alpha: c.alpha_rad, beta: c.beta_rad, v_l: c.v_l_m, v_p: c.v_p_m };
@@ -855,6 +866,7 @@ pub(crate) fn size_series(
     safety_factor: Option<f64>,
     supply_v: Option<f64>,
     prefix: &str,
+    ctx: &Ctx,
 ) -> Result<SizingResponse, Problem> {
     let n = columns.first().map_or(0, |c| c.effort.len());
     let rows = |f: for<'b> fn(&'b SeriesColumn<'b>) -> &'b [f64]| -> Vec<Vec<f64>> {
@@ -885,11 +897,20 @@ pub(crate) fn size_series(
         gravity_mps2: None,
         contact: None,
     };
-    size_actuators(req).map_err(|p| p.under(prefix))
+    size_actuators(req, ctx).map_err(|p| p.under(prefix))
 }
 
+/// Numbers per sample of a parallelogram gait's reply without its points:
+/// step, phase, contact, the coordinates, their rates and accelerations,
+/// both loads, the feet, base and CoGs, target, projection, support,
+/// margin, friction and time.
+const PARALLELOGRAM_GAIT_FIELDS_PER_SAMPLE: usize = 40;
+
+/// Numbers per sample of the points (`joints_m`, `parts_m`).
+const PARALLELOGRAM_POINT_FIELDS_PER_SAMPLE: usize = 2 * (Joint::ALL.len() + Part::ALL.len());
+
 /// Generates a static gait and sizes its actuators.
-pub fn parallelogram_gait(req: ParallelogramGaitRequest) -> Result<ParallelogramGaitResponse, Problem> {
+pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<ParallelogramGaitResponse, Problem> {
     let model = resolve_model(&req.model)?;
     let d = GaitParams::preset();
     let params = GaitParams {
@@ -904,7 +925,21 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest) -> Result<Parallelogram
         method: req.method.map_or(d.method, Into::into),
     };
     let mu = positive_mu(req.friction_coefficient, "/friction_coefficient")?;
-    let g = gait(&model, &params).map_err(|e| problem(e, &gait_pointer))?;
+    params.check().map_err(|e| problem(e, &gait_pointer))?;
+    let points = req.points.unwrap_or(true);
+    let per_sample =
+        PARALLELOGRAM_GAIT_FIELDS_PER_SAMPLE + if points { PARALLELOGRAM_POINT_FIELDS_PER_SAMPLE } else { 0 };
+    let n = params.sample_count();
+    check_output(
+        output_values(n, per_sample, 0),
+        "/dt_s",
+        &format!(
+            "{n} samples × {per_sample} numbers: increase dt_s, take fewer steps{} (at most {} samples)",
+            if points { " or leave out the points (points: false)" } else { "" },
+            MAX_OUTPUT_VALUES / per_sample
+        ),
+    )?;
+    let g = gait(&model, &params, ctx.cancel).map_err(|e| problem(e, &gait_pointer))?;
     let s = &g.samples;
     let pts = |f: &dyn Fn(&GaitSample) -> SagittalPoint| s.iter().map(f).map(|p| [p.x, p.z]).collect::<Vec<[f64; 2]>>();
     let quasi = EffortSeries::of(s.iter().map(|x| x.loads.quasi_static));
@@ -958,6 +993,7 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest) -> Result<Parallelogram
         acts.safety_factor,
         acts.supply_v,
         "/actuators",
+        ctx,
     )
     .map_err(|p| rename_actuator_pointers(p, &["ankle", "ankle", "linear", "linear"]))?;
     let mut warnings = Vec::new();
@@ -971,7 +1007,6 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest) -> Result<Parallelogram
             ),
         ));
     }
-    let points = req.points.unwrap_or(true);
     let (min_margin, kmin) = g.min_margin;
     Ok(ParallelogramGaitResponse {
         step: s.iter().map(|x| x.step).collect(),
@@ -1185,7 +1220,7 @@ fn turn_pointer(q: Quantity) -> Option<&'static str> {
 }
 
 /// Turns the robot on its pad and sizes the pad servo.
-pub fn parallelogram_turn(req: ParallelogramTurnRequest) -> Result<ParallelogramTurnResponse, Problem> {
+pub fn parallelogram_turn(req: ParallelogramTurnRequest, ctx: &Ctx) -> Result<ParallelogramTurnResponse, Problem> {
     let model = resolve_model(&req.model)?;
     let d = TurnParams::paper();
     let params = TurnParams {
@@ -1207,7 +1242,7 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest) -> Result<Parallelogram
         friction_coefficient: req.friction_coefficient.unwrap_or(d.friction_coefficient),
         yaw_inertia: req.yaw_inertia_kg_m2,
     };
-    let t = turn(&model, &params).map_err(|e| problem(e, &turn_pointer))?;
+    let t = turn(&model, &params, ctx.cancel).map_err(|e| problem(e, &turn_pointer))?;
     let s = &t.samples;
     let torque: Vec<f64> = s.iter().map(|x| x.torque).collect();
     let rate: Vec<f64> = s.iter().map(|x| x.rate).collect();
@@ -1227,6 +1262,7 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest) -> Result<Parallelogram
         req.safety_factor,
         req.supply_v,
         "",
+        ctx,
     )
     .map_err(|p| rename_actuator_pointers(p, &[""]))?;
     let mut warnings = Vec::new();
@@ -1286,7 +1322,7 @@ mod tests {
     fn gait_sizes_the_four_actuators_on_the_same_loads() {
         // The sizing runs on the gait's own series: its peak effort per
         // actuator is the gait's peak quasi-static load, to rounding.
-        let r = parallelogram_gait(serde_json::from_str("{}").unwrap()).unwrap();
+        let r = parallelogram_gait(serde_json::from_str("{}").unwrap(), &Ctx::detached()).unwrap();
         assert_eq!(r.sizing.joints.len(), 4);
         for (j, peak) in r.sizing.joints.iter().zip(&r.peak_loads) {
             assert_eq!(j.joints, vec![peak.actuator.clone()]);
@@ -1302,7 +1338,7 @@ mod tests {
     fn turn_is_the_cores_and_the_hs82mg_passes() {
         // The paper's case: the core's measured quintic peak (turn.rs,
         // closed form, 1e-9 relative), and the HS-82MG's verdict.
-        let r = parallelogram_turn(serde_json::from_str("{}").unwrap()).unwrap();
+        let r = parallelogram_turn(serde_json::from_str("{}").unwrap(), &Ctx::detached()).unwrap();
         assert!((r.peak_torque_nm / 1.2433063874141854e-3 - 1.0).abs() < 1e-9, "{}", r.peak_torque_nm);
         assert_eq!(r.sizing.joints[0].verdict, "pass", "{}", r.sizing.joints[0].reason);
         assert!(!r.pad_slips);

@@ -19,12 +19,14 @@
 //! (actuators without a published mass, like the FORREST joint drives,
 //! are not ranked). Groups come back in request order.
 
-use super::Warning;
+use super::cancel::Cancel;
 use super::drives::{ActuatorRef, DriveSpec, ResolvedDrive, kind_fits};
 use super::dynamics::{ContactIn, UnrealisableOut, gravity, solve_dynamics, unrealisable_reason};
 use super::gait::GaitPlanRequest;
+use super::limits::{MAX_OUTPUT_VALUES, check_output, output_values};
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
+use super::{Ctx, Warning};
 use crate::actuation::catalog::{Actuator, catalog};
 use crate::actuation::sizing::{CheckKind, SizingReport, SizingSettings, Verdict, envelope_points, size};
 use crate::actuation::{ActuatorState, Drive, EffortKind, JointState};
@@ -386,7 +388,7 @@ fn reason(a: &Actuator, reports: &[SizingReport], verdict: Verdict, mapped: &Map
 }
 
 /// Sizes the actuators of a plan, a trajectory or given joint loads.
-pub fn size_actuators(req: SizingRequest) -> Result<SizingResponse, Problem> {
+pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, Problem> {
     let sf = req.safety_factor.unwrap_or(DEFAULT_SAFETY_FACTOR);
     if !(sf.is_finite() && sf >= 1.0) {
         return Err(Problem::invalid("/safety_factor", "must be a finite number ≥ 1 (1 = no margin)"));
@@ -398,13 +400,36 @@ pub fn size_actuators(req: SizingRequest) -> Result<SizingResponse, Problem> {
     }
     let g = gravity(req.gravity_mps2)?;
     let params = req.contact.unwrap_or_default().params("/contact")?;
+    // The reply's series per sample: each sized joint's effort and speed,
+    // its actuators' (at most one per joint), and an unrealisable entry.
+    let series = req.series.unwrap_or(true);
+    let per_sample = |joints: usize| {
+        let sized = if req.joints.is_empty() { joints } else { req.joints.iter().map(|g| g.joints.len()).sum() };
+        3 + if series { 4 * sized } else { 0 }
+    };
     let source = if let Some(l) = &req.loads {
         if req.plan.is_some() || req.trajectory.is_some() {
             return Err(Problem::invalid("/loads", "give one of plan, trajectory and loads"));
         }
+        let per = per_sample(l.joints.len()).max(1);
+        check_output(
+            output_values(l.effort.len(), per, 0),
+            "/loads/effort",
+            &format!(
+                "{} samples × {per} numbers: give at most {} samples, or series: false",
+                l.effort.len(),
+                MAX_OUTPUT_VALUES / per
+            ),
+        )?;
         Source::Given(given(l)?)
     } else {
-        Source::Motion(Box::new(resolve_motion(req.plan.as_deref(), req.trajectory.as_deref())?))
+        let reply_per_sample = |model: &crate::model::Model| per_sample(model.nq());
+        Source::Motion(Box::new(resolve_motion(
+            req.plan.as_deref(),
+            req.trajectory.as_deref(),
+            &reply_per_sample,
+            ctx.cancel,
+        )?))
     };
     // The joints: names and, with a model, whether each is prismatic.
     let (names, prismatic): (Vec<String>, Option<Vec<bool>>) = match &source {
@@ -471,7 +496,7 @@ pub fn size_actuators(req: SizingRequest) -> Result<SizingResponse, Problem> {
 
     let (loads, mass, walked, unrealisable) = match source {
         Source::Motion(m) => {
-            let d = solve_dynamics(&m, &params, g)?;
+            let d = solve_dynamics(&m, &params, g, ctx.cancel)?;
             let loads = Given { names, n: m.samples(), dt: m.dt, q: m.q, qd: m.qd, tau: d.tau };
             (loads, Some(m.model.total_mass()), m.walked, d.unrealisable)
         }
@@ -480,11 +505,11 @@ pub fn size_actuators(req: SizingRequest) -> Result<SizingResponse, Problem> {
     let (n, nq, dt) = (loads.n, loads.names.len(), loads.dt);
     let settings = SizingSettings { safety_factor: sf, supply_v: req.supply_v, dt };
     let recommend = req.recommend.unwrap_or(true);
-    let series = req.series.unwrap_or(true);
     let mut out_groups = Vec::with_capacity(resolved.len());
     let mut energy = 0.0;
     let mut verdicts = Vec::new();
     for (i, (spec, drive, columns, actuator)) in resolved.iter().enumerate() {
+        ctx.cancel.check()?;
         let mapped = map_group(drive, columns, &loads.q, &loads.qd, &loads.tau, nq, n, dt)
             .map_err(|e| Problem::invalid(format!("/joints/{i}/drive"), e))?;
         let linear = drive.drive.actuator_effort() == EffortKind::Force;
@@ -507,7 +532,8 @@ pub fn size_actuators(req: SizingRequest) -> Result<SizingResponse, Problem> {
                 continuous_effort: a.rotary().and_then(|r| r.continuous_torque_nm),
             }
         });
-        let recommendation = if recommend { recommend_for(&drive.drive, &mapped, &settings) } else { None };
+        let recommendation = if recommend { recommend_for(&drive.drive, &mapped, &settings, ctx.cancel) } else { None };
+        ctx.cancel.check()?;
         if actuator.is_none() {
             why = match &recommendation {
                 Some(r) => format!("no actuator given; the lightest catalogued one that passes is {}", r.name),
@@ -705,10 +731,17 @@ fn map_group(
 
 /// The lightest catalogue actuator of known mass that fits the drive and
 /// passes (actuators of unknown mass, like the FORREST joint drives, are
-/// not ranked).
-fn recommend_for(drive: &Drive, mapped: &Mapped, settings: &SizingSettings) -> Option<RecommendationOut> {
+/// not ranked). Stops early once `cancel` is set (the caller then returns
+/// the cancelled problem).
+fn recommend_for(
+    drive: &Drive,
+    mapped: &Mapped,
+    settings: &SizingSettings,
+    cancel: &Cancel,
+) -> Option<RecommendationOut> {
     catalog()
         .iter()
+        .take_while(|_| !cancel.is_cancelled())
         .filter(|a| a.mass_kg().is_some() && kind_fits(a.kind(), drive).is_ok())
         .filter_map(|a| {
             let (_, v, margin) = size_group(a, mapped, settings);
@@ -732,7 +765,7 @@ mod tests {
     }
 
     fn run(v: serde_json::Value) -> Result<SizingResponse, Problem> {
-        size_actuators(serde_json::from_value(v).unwrap())
+        size_actuators(serde_json::from_value(v).unwrap(), &Ctx::detached())
     }
 
     fn group<'a>(r: &'a SizingResponse, joint: &str) -> &'a JointSizingOut {
@@ -754,6 +787,7 @@ mod tests {
         .unwrap();
         let dynamics = super::super::dynamics::inverse_dynamics(
             serde_json::from_value(serde_json::json!({"plan": walk()})).unwrap(),
+            &Ctx::detached(),
         )
         .unwrap();
         let peak = dynamics.peaks.iter().find(|p| p.joint == "l_hip_roll").unwrap().effort.abs();
@@ -810,12 +844,12 @@ mod tests {
         let settings = SizingSettings { safety_factor: 1.0, supply_v: Some(6.0), dt: 0.01 };
         let direct = DriveSpec::Direct { mounting_offset_rad: 0.0 }.resolve("").unwrap().drive;
         let series = |e: f64| Mapped { effort: vec![vec![e; 10]], speed: vec![vec![0.0; 10]], limit_samples: 0 };
-        assert_eq!(recommend_for(&direct, &series(0.02), &settings).unwrap().id, "hitec_hs82mg");
-        assert_eq!(recommend_for(&direct, &series(0.5), &settings).unwrap().id, "hitec_hs645mg");
+        assert_eq!(recommend_for(&direct, &series(0.02), &settings, Cancel::never()).unwrap().id, "hitec_hs82mg");
+        assert_eq!(recommend_for(&direct, &series(0.5), &settings, Cancel::never()).unwrap().id, "hitec_hs645mg");
         let link =
             DriveSpec::LinearLink { geometry: None, stroke_m: None, efficiency: None }.resolve("").unwrap().drive;
-        assert_eq!(recommend_for(&link, &series(12.0), &settings).unwrap().id, "actuonix_l12_100_50");
-        assert!(recommend_for(&direct, &series(1e4), &settings).is_none());
+        assert_eq!(recommend_for(&link, &series(12.0), &settings, Cancel::never()).unwrap().id, "actuonix_l12_100_50");
+        assert!(recommend_for(&direct, &series(1e4), &settings, Cancel::never()).is_none());
     }
 
     /// A supply voltage the actuator is not rated at: its strongest rating

@@ -1,7 +1,10 @@
 //! `POST /v1/stability/…`: is the ZMP (or a CoP, or the capture point)
 //! inside the support polygon, and by how much.
 
-use super::gait::{GaitPlanRequest, solve_request};
+use super::Ctx;
+use super::cancel::{Cancel, Cancelled, cancelled};
+use super::gait::{GaitPlanRequest, per_sample_reply, solve_request};
+use super::limits::{MAX_OUTPUT_VALUES, check_output, output_values};
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
 use crate::stability::multibody_zmp::{MotionError, ZmpTrajectory, multibody_zmp_trajectory};
@@ -149,8 +152,12 @@ fn out(kind: PointKind, c: SeriesCheck, dt: f64, polygons: &[Vec<Point2<f64>>], 
     }
 }
 
+/// Numbers per sample of a plan's check: two series' margin and edge, and
+/// the polygon index.
+const PLAN_CHECK_FIELDS_PER_SAMPLE: usize = 5;
+
 /// Checks points, or a gait plan, against support polygons.
-pub fn zmp_check(req: ZmpCheckRequest) -> Result<ZmpCheckResponse, Problem> {
+pub fn zmp_check(req: ZmpCheckRequest, ctx: &Ctx) -> Result<ZmpCheckResponse, Problem> {
     if let Some(r) = req.required_margin_m
         && !r.is_finite()
     {
@@ -160,9 +167,16 @@ pub fn zmp_check(req: ZmpCheckRequest) -> Result<ZmpCheckResponse, Problem> {
         ));
     }
     match (req.points, req.plan) {
-        (Some(p), None) => check_points(p, req.required_margin_m),
+        (Some(p), None) => check_points(p, req.required_margin_m, ctx.cancel),
         (None, Some(plan)) => {
-            let (_, settings, solved) = solve_request(&plan).map_err(|p| p.under("/plan"))?;
+            let per_sample = |_: &crate::model::Model| PLAN_CHECK_FIELDS_PER_SAMPLE;
+            let polygons = |model: &crate::model::Model, steps: usize| {
+                (2 * steps + 1) * 2 * model.feet().iter().map(|f| f.polygon.len()).sum::<usize>()
+            };
+            let reply = |model: &crate::model::Model, footsteps: &crate::gait::footsteps::FootstepPlan, n| {
+                per_sample_reply(&plan, &per_sample, polygons(model, footsteps.steps.len()))(model, footsteps, n)
+            };
+            let (_, settings, solved) = solve_request(&plan, None, &reply, ctx.cancel).map_err(|p| p.under("/plan"))?;
             let pattern = &solved.pattern;
             let of_sample: Vec<usize> = pattern
                 .timeline
@@ -174,10 +188,11 @@ pub fn zmp_check(req: ZmpCheckRequest) -> Result<ZmpCheckResponse, Problem> {
             let checks = [(PointKind::Zmp, &pattern.zmp_implied), (PointKind::CapturePoint, &pattern.capture_point)]
                 .into_iter()
                 .map(|(kind, series)| {
-                    let c = check_series(&to_points(series), &of_sample, &pattern.polygons, req.required_margin_m);
-                    out(kind, c, settings.dt, &pattern.polygons, &of_sample)
+                    let points = to_points(series);
+                    let c = check_series(&points, &of_sample, &pattern.polygons, req.required_margin_m, ctx.cancel)?;
+                    Ok(out(kind, c, settings.dt, &pattern.polygons, &of_sample))
                 })
-                .collect();
+                .collect::<Result<_, Cancelled>>()?;
             Ok(ZmpCheckResponse {
                 checks,
                 polygons_m: pattern.polygons.iter().map(|p| p.iter().map(|v| [v.x, v.y]).collect()).collect(),
@@ -189,7 +204,7 @@ pub fn zmp_check(req: ZmpCheckRequest) -> Result<ZmpCheckResponse, Problem> {
     }
 }
 
-fn check_points(p: PointsIn, required: Option<f64>) -> Result<ZmpCheckResponse, Problem> {
+fn check_points(p: PointsIn, required: Option<f64>, cancel: &Cancel) -> Result<ZmpCheckResponse, Problem> {
     let n = p.points_m.len();
     if n == 0 || n > MAX_SERIES_SAMPLES {
         return Err(Problem::invalid("/points/points_m", format!("{n} points; give 1 to {MAX_SERIES_SAMPLES}")));
@@ -206,6 +221,15 @@ fn check_points(p: PointsIn, required: Option<f64>) -> Result<ZmpCheckResponse, 
             format!("{} polygons; give 1 to {MAX_POLYGONS}", p.polygons_m.len()),
         ));
     }
+    // The reply: margin, edge and polygon index per point, the polygons.
+    let vertices: usize = p.polygons_m.iter().map(Vec::len).sum();
+    let (per_point, fixed) = (3, 2 * vertices);
+    let (at, how) = if 2 * vertices > MAX_OUTPUT_VALUES / 2 {
+        ("/points/polygons_m", "give fewer polygon vertices".to_string())
+    } else {
+        ("/points/points_m", format!("give at most {} points", (MAX_OUTPUT_VALUES - fixed) / per_point))
+    };
+    check_output(output_values(n, per_point, fixed), at, &how)?;
     let mut polygons = Vec::with_capacity(p.polygons_m.len());
     for (i, poly) in p.polygons_m.iter().enumerate() {
         let at = format!("/points/polygons_m/{i}");
@@ -241,7 +265,7 @@ fn check_points(p: PointsIn, required: Option<f64>) -> Result<ZmpCheckResponse, 
             ));
         }
     };
-    let c = check_series(&to_points(&p.points_m), &of_sample, &polygons, required);
+    let c = check_series(&to_points(&p.points_m), &of_sample, &polygons, required, cancel)?;
     Ok(ZmpCheckResponse {
         checks: vec![out(p.kind, c, p.dt_s, &polygons, &of_sample)],
         polygons_m: polygons.iter().map(|p| p.iter().map(|v| [v.x, v.y]).collect()).collect(),
@@ -318,16 +342,22 @@ fn multibody_out(t: ZmpTrajectory, dt: f64, planned: Option<Vec<[f64; 2]>>) -> M
     }
 }
 
+/// Numbers per sample of a multibody ZMP reply: the ZMP, the planned one
+/// and their distance.
+const MULTIBODY_FIELDS_PER_SAMPLE: usize = 5;
+
 /// The ZMP of the full multibody motion of a plan or a joint trajectory.
-pub fn multibody_zmp(req: MultibodyZmpRequest) -> Result<MultibodyZmpResponse, Problem> {
+pub fn multibody_zmp(req: MultibodyZmpRequest, ctx: &Ctx) -> Result<MultibodyZmpResponse, Problem> {
     let gravity = req.gravity_mps2.unwrap_or(crate::STANDARD_GRAVITY);
     if !(gravity.is_finite() && gravity > 0.0) {
         return Err(Problem::invalid("/gravity_mps2", "must be a finite number > 0"));
     }
-    let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref())?;
+    let per_sample = |_: &crate::model::Model| MULTIBODY_FIELDS_PER_SAMPLE;
+    let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref(), &per_sample, ctx.cancel)?;
     let compare = m.planned_zmp.clone().unwrap_or_else(|| vec![[0.0; 2]; m.samples()]);
-    let t = multibody_zmp_trajectory(&m.model, &m.sampled(), &compare, gravity).map_err(|e| {
+    let t = multibody_zmp_trajectory(&m.model, &m.sampled(), &compare, gravity, ctx.cancel).map_err(|e| {
         let field = match (&e, m.at) {
+            (MotionError::Cancelled, _) => return cancelled(),
             (MotionError::TooFewSamples { .. }, "/trajectory") => "/trajectory/q",
             _ => m.at,
         };

@@ -1,9 +1,9 @@
 //! `POST /v1/robots/import/urdf`: URDF text → robot model + warnings.
 
-use super::Warning;
 use super::limits::MAX_URDF_BYTES;
 use super::model::{Origin, RobotModel, SideName, model_problem};
 use super::problem::{Problem, ProblemKind};
+use super::{Ctx, Warning};
 use crate::model::urdf::{UrdfError, UrdfFoot, import};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
@@ -56,8 +56,9 @@ pub struct UrdfImportResponse {
     pub warnings: Vec<Warning>,
 }
 
-/// Imports a URDF.
-pub fn import_urdf(req: UrdfImportRequest) -> Result<UrdfImportResponse, Problem> {
+/// Imports a URDF. Its size is capped ([`MAX_URDF_BYTES`] and the model
+/// caps), so the import is quick: `ctx` is taken for uniformity, not polled.
+pub fn import_urdf(req: UrdfImportRequest, _ctx: &Ctx) -> Result<UrdfImportResponse, Problem> {
     if req.urdf.len() > MAX_URDF_BYTES {
         return Err(Problem::invalid(
             "/urdf",

@@ -86,6 +86,7 @@
 //!
 //! Units: N, N·m, m; world frame REP 103.
 
+use crate::api::cancel::{Cancel, Cancelled};
 use crate::dynamics::rnea::{ExternalWrench, SpatialWrench};
 use crate::gait::zmp_qp::SolverReport;
 use crate::model::{Data, Model, Side};
@@ -456,6 +457,14 @@ pub enum ContactError {
     Solver(SolverReport),
     /// The solver rejected the problem (a bug if it ever happens).
     Setup(String),
+    /// The caller's [`Cancel`] was set.
+    Cancelled,
+}
+
+impl From<Cancelled> for ContactError {
+    fn from(_: Cancelled) -> Self {
+        Self::Cancelled
+    }
 }
 
 impl fmt::Display for ContactError {
@@ -481,6 +490,7 @@ impl fmt::Display for ContactError {
                 r.status, r.iterations, r.primal_residual, r.dual_residual
             ),
             Self::Setup(message) => write!(f, "the QP solver rejected the problem: {message}"),
+            Self::Cancelled => Cancelled.fmt(f),
         }
     }
 }
@@ -529,11 +539,13 @@ fn check_contacts(contacts: &[FootContact]) -> Result<(), ContactError> {
 /// origin** (as [`crate::dynamics::rnea::required_ground_wrench`] gives it) —
 /// over `contacts` (one or two feet): the stance foot takes it all in single
 /// support (allocates nothing; realisability reported), the two-stage QP
-/// splits it in double support (module doc).
+/// splits it in double support (module doc), polling `cancel` once per
+/// interior-point iteration (Clarabel's termination callback).
 pub fn distribute(
     required: &SpatialWrench,
     contacts: &[FootContact],
     params: &ContactParams,
+    cancel: &Cancel,
 ) -> Result<ContactDistribution, ContactError> {
     params.check()?;
     if !(finite(&required.force) && finite(&required.moment)) {
@@ -542,7 +554,7 @@ pub fn distribute(
     check_contacts(contacts)?;
     match contacts {
         [one] => Ok(single_support(required, one, params)),
-        _ => double_support(required, contacts, params),
+        _ => double_support(required, contacts, params, cancel),
     }
 }
 
@@ -635,6 +647,7 @@ fn clarabel(
     equality: Option<(&DMatrix<f64>, &DVector<f64>)>,
     s: &Scaled,
     params: &ContactParams,
+    cancel: &Cancel,
 ) -> Result<(Vec<f64>, SolverStatus, SolverReport), ContactError> {
     let nvar = p.ncols();
     let (mut pr, mut pc, mut pv) = (Vec::new(), Vec::new(), Vec::new());
@@ -684,8 +697,13 @@ fn clarabel(
     };
     let mut solver = DefaultSolver::new(&p_csc, q.as_slice(), &a_csc, &b, &cones, settings)
         .map_err(|e| ContactError::Setup(e.to_string()))?;
+    let token = cancel.clone();
+    solver.set_termination_callback(move |_| token.is_cancelled());
     solver.solve();
     let sol = &solver.solution;
+    if sol.status == SolverStatus::CallbackTerminated {
+        return Err(ContactError::Cancelled);
+    }
     let report = SolverReport::of(sol);
     Ok((sol.x.clone(), sol.status, report))
 }
@@ -695,6 +713,7 @@ fn double_support(
     required: &SpatialWrench,
     contacts: &[FootContact],
     params: &ContactParams,
+    cancel: &Cancel,
 ) -> Result<ContactDistribution, ContactError> {
     let r =
         Point3::from(contacts.iter().map(|c| c.sole.translation.vector).sum::<Vector3<f64>>() / contacts.len() as f64);
@@ -706,7 +725,7 @@ fn double_support(
 
     // Stage 1: exact, minimum norm.
     let p = DMatrix::identity(nvar, nvar) * 2.0;
-    let (z, status, report) = clarabel(&p, &DVector::zeros(nvar), Some((&s.map, &s.target)), &s, params)?;
+    let (z, status, report) = clarabel(&p, &DVector::zeros(nvar), Some((&s.map, &s.target)), &s, params, cancel)?;
     if solved(status) && z.iter().all(|v| v.is_finite()) {
         let d = assemble(&z, contacts, &required_r, &r, params, f0, report);
         // Accept only what the solver's tolerance allows (a few hundred
@@ -721,7 +740,7 @@ fn double_support(
     let wa = DMatrix::from_diagonal(&w) * &s.map;
     let p = (s.map.transpose() * &wa + DMatrix::identity(nvar, nvar) * params.regularisation) * 2.0;
     let q = -(wa.transpose() * &s.target) * 2.0;
-    let (z, status, report) = clarabel(&p, &q, None, &s, params)?;
+    let (z, status, report) = clarabel(&p, &q, None, &s, params, cancel)?;
     if !(solved(status) && z.iter().all(|v| v.is_finite())) {
         return Err(ContactError::Solver(report));
     }
@@ -855,7 +874,7 @@ mod tests {
             let required = required_ground_wrench(model, &data, &rnea, G);
             let stance = FootContact::of(model, &data, Side::Left).unwrap();
             assert!(stance.sole.translation.z.abs() < 1e-12, "the stance sole is on the ground");
-            let d = distribute(&required, &[stance], &params).unwrap();
+            let d = distribute(&required, &[stance], &params, Cancel::never()).unwrap();
             assert!(d.solver.is_none() && d.feet[1].is_none());
             let foot = d.foot(Side::Left).unwrap();
             let cop = foot.cop.unwrap();
@@ -881,18 +900,18 @@ mod tests {
         let params = ContactParams::default();
         let w = weight();
         let ahead = wrench_with_zmp([0.3, 0.12], Vector3::new(0.0, 0.0, w), 0.0);
-        let d = distribute(&ahead, &[left], &params).unwrap();
+        let d = distribute(&ahead, &[left], &params, Cancel::never()).unwrap();
         assert!(!d.is_realisable());
         assert_eq!(d.realisability, Realisability { cop_inside: false, normal_force: true, friction: true });
         let foot = d.foot(Side::Left).unwrap();
         assert!((foot.cop_margin.unwrap() + 0.15).abs() < 1e-12, "{:?}", foot.cop_margin);
         let inside = wrench_with_zmp([0.05, 0.1], Vector3::new(0.2 * w, 0.1 * w, w), 3.0);
-        assert!(distribute(&inside, &[left], &params).unwrap().is_realisable());
+        assert!(distribute(&inside, &[left], &params, Cancel::never()).unwrap().is_realisable());
         let slipping = wrench_with_zmp([0.05, 0.1], Vector3::new(0.9 * w, 0.0, w), 0.0);
-        let d = distribute(&slipping, &[left], &params).unwrap();
+        let d = distribute(&slipping, &[left], &params, Cancel::never()).unwrap();
         assert_eq!(d.realisability, Realisability { cop_inside: true, normal_force: true, friction: false });
         let pull = SpatialWrench { force: Vector3::new(0.0, 0.0, -10.0), moment: Vector3::zeros() };
-        let d = distribute(&pull, &[left], &params).unwrap();
+        let d = distribute(&pull, &[left], &params, Cancel::never()).unwrap();
         let foot = d.foot(Side::Left).unwrap();
         assert!(foot.cop.is_none() && foot.cop_margin.is_none() && !d.realisability.normal_force);
         assert!(!d.realisability.cop_inside);
@@ -927,7 +946,7 @@ mod tests {
                 let zmp = rot * Vector3::new(zmp_local[0], zmp_local[1], 0.0);
                 let force = Vector3::new(horizontal[0] * w, horizontal[1] * w, w * 1.05);
                 let required = wrench_with_zmp([zmp.x, zmp.y], force, yaw_moment);
-                let d = distribute(&required, &feet, &params)
+                let d = distribute(&required, &feet, &params, Cancel::never())
                     .unwrap_or_else(|e| panic!("yaw {yaw}, ZMP {zmp_local:?}: {e}"));
                 let mut total = SpatialWrench::zero();
                 for f in d.feet.iter().flatten() {
@@ -964,6 +983,7 @@ mod tests {
             &wrench_with_zmp([0.0, 0.0], Vector3::new(0.0, 0.0, w), 0.0),
             &both(model, &data),
             &ContactParams::default(),
+            Cancel::never(),
         )
         .unwrap();
         for f in d.feet.iter().flatten() {
@@ -986,7 +1006,7 @@ mod tests {
         let params = ContactParams::default();
         let w = weight();
         let ahead = wrench_with_zmp([0.3, 0.0], Vector3::new(0.0, 0.0, w), 0.0);
-        match distribute(&ahead, &feet, &params) {
+        match distribute(&ahead, &feet, &params, Cancel::never()) {
             Err(ContactError::Infeasible { residual, scaled_residual, best }) => {
                 // The closest: CoPs at the toe edge x = 0.15, the moment short by ≈ w · 0.15.
                 assert!(scaled_residual > 0.1, "{scaled_residual}");
@@ -1006,9 +1026,12 @@ mod tests {
             let t = 0.95 * mu * w;
             wrench_with_zmp([0.0, 0.0], Vector3::new(t * angle.cos(), t * angle.sin(), w), 0.0)
         };
-        assert!(matches!(distribute(&along(0.0), &feet, &params), Err(ContactError::Infeasible { .. })));
+        assert!(matches!(
+            distribute(&along(0.0), &feet, &params, Cancel::never()),
+            Err(ContactError::Infeasible { .. })
+        ));
         let edge = std::f64::consts::PI / params.friction_facets as f64;
-        let d = distribute(&along(edge), &feet, &params).unwrap();
+        let d = distribute(&along(edge), &feet, &params, Cancel::never()).unwrap();
         assert!(d.residual.max_norm() < 1e-6);
     }
 
@@ -1018,14 +1041,23 @@ mod tests {
         let feet = both(model, &data);
         let w = SpatialWrench { force: Vector3::new(0.0, 0.0, 300.0), moment: Vector3::zeros() };
         let p = ContactParams::default();
-        assert_eq!(distribute(&w, &[], &p), Err(ContactError::NoContact));
-        assert!(matches!(distribute(&w, &[feet[0], feet[0]], &p), Err(ContactError::Contacts { .. })));
-        assert!(matches!(distribute(&w, &[feet[0], feet[1], feet[0]], &p), Err(ContactError::Contacts { .. })));
+        assert_eq!(distribute(&w, &[], &p, Cancel::never()), Err(ContactError::NoContact));
+        assert!(matches!(distribute(&w, &[feet[0], feet[0]], &p, Cancel::never()), Err(ContactError::Contacts { .. })));
+        assert!(matches!(
+            distribute(&w, &[feet[0], feet[1], feet[0]], &p, Cancel::never()),
+            Err(ContactError::Contacts { .. })
+        ));
         let nan = SpatialWrench { force: Vector3::new(f64::NAN, 0.0, 1.0), moment: Vector3::zeros() };
-        assert_eq!(distribute(&nan, &feet, &p), Err(ContactError::NonFinite { what: "required wrench" }));
+        assert_eq!(
+            distribute(&nan, &feet, &p, Cancel::never()),
+            Err(ContactError::NonFinite { what: "required wrench" })
+        );
         let clockwise: Vec<Point2<f64>> = feet[0].polygon.iter().rev().copied().collect();
         let bad_sole = FootContact { polygon: &clockwise, ..feet[0] };
-        assert_eq!(distribute(&w, &[bad_sole], &p), Err(ContactError::InvalidSole { side: Side::Left }));
+        assert_eq!(
+            distribute(&w, &[bad_sole], &p, Cancel::never()),
+            Err(ContactError::InvalidSole { side: Side::Left })
+        );
         for (params, name) in [
             (ContactParams { friction: 0.0, ..p }, "friction"),
             (ContactParams { friction_facets: 2, ..p }, "friction_facets"),
@@ -1033,7 +1065,7 @@ mod tests {
             (ContactParams { moment_arm: f64::NAN, ..p }, "moment_arm"),
             (ContactParams { tolerance: 0.1, ..p }, "tolerance"),
         ] {
-            match distribute(&w, &feet, &params) {
+            match distribute(&w, &feet, &params, Cancel::never()) {
                 Err(ContactError::Parameter { name: got, .. }) => assert_eq!(got, name),
                 other => panic!("{name}: {other:?}"),
             }

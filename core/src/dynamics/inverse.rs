@@ -39,6 +39,7 @@
 //!
 //! Units: N·m (revolute) or N (prismatic) for the torques; N, N·m, m.
 
+use crate::api::cancel::{Cancel, Cancelled};
 use crate::dynamics::contact::{
     ContactDistribution, ContactError, ContactParams, FootContact, FootWrench, Realisability, distribute,
 };
@@ -140,6 +141,14 @@ pub enum InverseDynamicsError {
         /// What failed.
         error: SampleError,
     },
+    /// The caller's [`Cancel`] was set.
+    Cancelled,
+}
+
+impl From<Cancelled> for InverseDynamicsError {
+    fn from(_: Cancelled) -> Self {
+        Self::Cancelled
+    }
 }
 
 impl fmt::Display for InverseDynamicsError {
@@ -148,6 +157,7 @@ impl fmt::Display for InverseDynamicsError {
             Self::Motion(error) => error.fmt(f),
             Self::Parameters(error) => error.fmt(f),
             Self::Sample { sample, error } => write!(f, "sample {sample}: {error}"),
+            Self::Cancelled => Cancelled.fmt(f),
         }
     }
 }
@@ -159,7 +169,7 @@ impl std::error::Error for InverseDynamicsError {}
 /// in contact `support`, contact settings `params`, gravity `gravity`
 /// \[m/s², positive, along −z\]. Writes the joint torques \[N·m | N\] into
 /// `tau_out`. In single support nothing is allocated; the double-support QP
-/// allocates its solver.
+/// allocates its solver and polls `cancel` once per iteration.
 ///
 /// # Panics
 /// On vectors of the wrong length or scratch made for another model.
@@ -174,11 +184,12 @@ pub fn inverse_dynamics_sample(
     params: &ContactParams,
     gravity: f64,
     tau_out: &mut [f64],
+    cancel: &Cancel,
 ) -> Result<SampleDynamics, SampleError> {
     forward_motion(model, data, &mut rnea.motion, base, q, qd, qdd);
     let required = required_ground_wrench(model, data, rnea, gravity);
     let (feet, n) = contacts(model, data, support).map_err(SampleError::NoFoot)?;
-    let (distribution, unrealisable) = match distribute(&required, &feet[..n], params) {
+    let (distribution, unrealisable) = match distribute(&required, &feet[..n], params, cancel) {
         Ok(d) => {
             let why = match support {
                 Support::Single(side) if !d.is_realisable() => Some(Unrealisable::StanceFoot {
@@ -271,12 +282,14 @@ fn check(model: &Model, input: &InverseDynamicsInput, gravity: f64) -> Result<()
 /// Inverse dynamics at every sample of `input` (module doc) with contact
 /// settings `params` under gravity `gravity` \[m/s², positive, along −z\].
 /// Allocates the result, the base motions and the double-support QPs; the
-/// RNEA passes allocate nothing.
+/// RNEA passes allocate nothing. Polls `cancel` at every sample and every
+/// iteration of the double-support QP.
 pub fn inverse_dynamics_trajectory(
     model: &Model,
     input: &InverseDynamicsInput,
     params: &ContactParams,
     gravity: f64,
+    cancel: &Cancel,
 ) -> Result<InverseDynamicsTrajectory, InverseDynamicsError> {
     check(model, input, gravity).map_err(InverseDynamicsError::Motion)?;
     params.check().map_err(InverseDynamicsError::Parameters)?;
@@ -295,12 +308,17 @@ pub fn inverse_dynamics_trajectory(
     };
     let m = &input.motion;
     for (k, base) in bases.iter().enumerate() {
+        cancel.check()?;
         let j = k * nq..(k + 1) * nq;
         let joints = (&m.q[j.clone()], &m.qd[j.clone()], &m.qdd[j.clone()]);
         let tau = &mut out.tau[j];
+        let support = input.support[k];
         let sample =
-            inverse_dynamics_sample(model, &mut data, &mut rnea, base, joints, input.support[k], params, gravity, tau)
-                .map_err(|error| InverseDynamicsError::Sample { sample: k, error })?;
+            inverse_dynamics_sample(model, &mut data, &mut rnea, base, joints, support, params, gravity, tau, cancel)
+                .map_err(|error| match error {
+                SampleError::Contact(ContactError::Cancelled) => InverseDynamicsError::Cancelled,
+                error => InverseDynamicsError::Sample { sample: k, error },
+            })?;
         for (peak, &t) in out.peaks.iter_mut().zip(tau.iter()) {
             if t.abs() > peak.torque.abs() {
                 (peak.torque, peak.sample) = (t, k);
@@ -348,8 +366,9 @@ pub(crate) mod tests {
             gravity: G,
             generator: Generator::ExtendedCapturePoint(EcpParams::default(), None),
         };
-        let pattern = solve(model, &walk.plan(), &settings).unwrap().pattern;
-        let traj = joint_trajectory(model, &pattern, &ComIkSettings::Newton(NewtonConfig::default())).unwrap();
+        let pattern = solve(model, &walk.plan(), &settings, Cancel::never()).unwrap().pattern;
+        let traj = joint_trajectory(model, &pattern, &ComIkSettings::Newton(NewtonConfig::default()), Cancel::never())
+            .unwrap();
         (pattern, traj)
     }
 
@@ -394,6 +413,7 @@ pub(crate) mod tests {
             &ContactParams::default(),
             G,
             &mut tau,
+            Cancel::never(),
         )
         .unwrap();
         assert!(sample.unrealisable.is_none());
@@ -427,7 +447,7 @@ pub(crate) mod tests {
         let (pattern, traj) = forrest_walk(&WalkParameters::straight(4, 0.2, 0.24));
         let support = supports(&pattern.timeline);
         let input = InverseDynamicsInput { motion: SampledMotion::of(&traj, pattern.timeline.dt), support: &support };
-        let out = inverse_dynamics_trajectory(model, &input, &ContactParams::default(), G).unwrap();
+        let out = inverse_dynamics_trajectory(model, &input, &ContactParams::default(), G, Cancel::never()).unwrap();
         let n = pattern.timeline.samples;
         assert_eq!((out.tau.len(), out.feet.len(), out.base_residual.len()), (n * 12, n, n));
         eprintln!(
@@ -485,7 +505,7 @@ pub(crate) mod tests {
         let motion = SampledMotion { nq: 12, q: &q, qd: &q, qdd: &q, base: &base, base_yaw: &yaw, dt: 0.01 };
         let ok = InverseDynamicsInput { motion, support: &support };
         let p = ContactParams::default();
-        assert!(inverse_dynamics_trajectory(model, &ok, &p, G).is_ok());
+        assert!(inverse_dynamics_trajectory(model, &ok, &p, G, Cancel::never()).is_ok());
         let mut nan = q.clone();
         nan[12 * 4 + 3] = f64::NAN;
         let cases = [
@@ -503,14 +523,18 @@ pub(crate) mod tests {
             ),
         ];
         for (input, want) in cases {
-            assert_eq!(inverse_dynamics_trajectory(model, &input, &p, G), Err(want.clone()), "{want:?}");
+            assert_eq!(
+                inverse_dynamics_trajectory(model, &input, &p, G, Cancel::never()),
+                Err(want.clone()),
+                "{want:?}"
+            );
         }
         assert!(
-            matches!(inverse_dynamics_trajectory(model, &ok, &p, f64::NAN), Err(InverseDynamicsError::Motion(MotionError::BadGravity(g))) if g.is_nan())
+            matches!(inverse_dynamics_trajectory(model, &ok, &p, f64::NAN, Cancel::never()), Err(InverseDynamicsError::Motion(MotionError::BadGravity(g))) if g.is_nan())
         );
         let bad = ContactParams { friction: -1.0, ..p };
         assert!(matches!(
-            inverse_dynamics_trajectory(model, &ok, &bad, G),
+            inverse_dynamics_trajectory(model, &ok, &bad, G, Cancel::never()),
             Err(InverseDynamicsError::Parameters(ContactError::Parameter { name: "friction", .. }))
         ));
     }

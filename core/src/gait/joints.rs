@@ -20,6 +20,7 @@
 
 use super::plan::GaitPattern;
 use super::swing::wrap;
+use crate::api::cancel::{Cancel, Cancelled};
 use crate::kinematics::com_ik::{CcgdConfig, ComIk, ComIkError, ComIkMethod, ComIkTarget, NewtonConfig};
 use crate::kinematics::leg_ik::{LegIkSetupError, LimitViolation};
 use crate::kinematics::{center_of_mass, forward_kinematics};
@@ -85,6 +86,14 @@ pub enum JointTrajectoryError {
         /// What failed, with the best residual where there is one.
         error: ComIkError,
     },
+    /// The caller's [`Cancel`] was set.
+    Cancelled,
+}
+
+impl From<Cancelled> for JointTrajectoryError {
+    fn from(_: Cancelled) -> JointTrajectoryError {
+        JointTrajectoryError::Cancelled
+    }
 }
 
 /// A starting base position for a CoM IK solve with no previous solution:
@@ -101,11 +110,13 @@ fn mean_yaw(a: f64, b: f64) -> f64 {
     a + wrap(b - a) / 2.0
 }
 
-/// Solves the CoM IK at every sample of `pattern`.
+/// Solves the CoM IK at every sample of `pattern`, polling `cancel` at
+/// every sample and every CoM IK iteration.
 pub fn joint_trajectory(
     model: &Model,
     pattern: &GaitPattern,
     settings: &ComIkSettings,
+    cancel: &Cancel,
 ) -> Result<JointTrajectory, JointTrajectoryError> {
     let mut ik = ComIk::new(model).map_err(JointTrajectoryError::Setup)?;
     let (n, nq) = (pattern.timeline.samples, model.nq());
@@ -131,6 +142,7 @@ pub fn joint_trajectory(
         Isometry3::from_parts(Translation3::new(f.x, f.y, f.z), UnitQuaternion::from_euler_angles(0.0, 0.0, f.yaw))
     };
     for k in 0..n {
+        cancel.check()?;
         let (l, r) = (&pattern.feet[0][k], &pattern.feet[1][k]);
         let yaw = mean_yaw(l.yaw, r.yaw);
         let c = pattern.com.pos[k];
@@ -141,10 +153,13 @@ pub fn joint_trajectory(
             base_orientation: UnitQuaternion::from_euler_angles(0.0, 0.0, yaw),
         };
         let solved = match settings {
-            ComIkSettings::Ccgd(cfg) => ik.ccgd(model, &target, cfg, &base, &mut q),
-            ComIkSettings::Newton(cfg) => ik.newton(model, &target, cfg, &base, &mut q),
+            ComIkSettings::Ccgd(cfg) => ik.ccgd(model, &target, cfg, &base, &mut q, cancel),
+            ComIkSettings::Newton(cfg) => ik.newton(model, &target, cfg, &base, &mut q, cancel),
         }
-        .map_err(|error| JointTrajectoryError::Sample { sample: k, target: c, error })?;
+        .map_err(|error| match error {
+            ComIkError::Cancelled => JointTrajectoryError::Cancelled,
+            error => JointTrajectoryError::Sample { sample: k, target: c, error },
+        })?;
         base = solved.base_position;
         out.q[k * nq..(k + 1) * nq].copy_from_slice(&q);
         out.base.push(base.into());
@@ -239,8 +254,10 @@ mod tests {
             gravity: crate::STANDARD_GRAVITY,
             generator: Generator::ExtendedCapturePoint(EcpParams::default(), None),
         };
-        let solved = solve(model, &walk.plan(), &settings).unwrap();
-        let traj = joint_trajectory(model, &solved.pattern, &ComIkSettings::Newton(NewtonConfig::default())).unwrap();
+        let solved = solve(model, &walk.plan(), &settings, Cancel::never()).unwrap();
+        let traj =
+            joint_trajectory(model, &solved.pattern, &ComIkSettings::Newton(NewtonConfig::default()), Cancel::never())
+                .unwrap();
         let mut data = Data::new(model);
         let nq = model.nq();
         for k in 0..solved.pattern.timeline.samples {

@@ -78,6 +78,7 @@
 //! weights matter; `Qe` is per m², `R` per (m/s³)².
 
 use super::cart_table::{CartState, CartTable, CartTableError, CartTrajectory, check_plan};
+use crate::api::cancel::{Cancel, Cancelled};
 use nalgebra::{Matrix3, Matrix4, RowVector3, RowVector4, SMatrix, SVector, Vector3, Vector4};
 use std::fmt;
 
@@ -172,6 +173,14 @@ pub enum PreviewError {
         /// The first non-finite sample.
         sample: usize,
     },
+    /// The caller's [`Cancel`] was set.
+    Cancelled,
+}
+
+impl From<Cancelled> for PreviewError {
+    fn from(_: Cancelled) -> Self {
+        Self::Cancelled
+    }
 }
 
 impl fmt::Display for PreviewError {
@@ -187,6 +196,7 @@ impl fmt::Display for PreviewError {
                 "the Riccati equation did not converge: relative residual {residual:e} after {iterations} iterations"
             ),
             Self::NonFiniteResult { sample } => write!(f, "the trajectory is not finite from sample {sample} on"),
+            Self::Cancelled => Cancelled.fmt(f),
         }
     }
 }
@@ -281,11 +291,14 @@ impl PreviewGains {
     /// Runs the preview servo over `zmp_ref` (one `[x, y]` per sample, \[m\])
     /// from `initial`, writing one entry per sample into `out` (its buffers
     /// are cleared and grown once; the per-sample loop allocates nothing).
+    /// Polls `cancel` at every sample: a sample costs O(N_L), at most
+    /// [`MAX_PREVIEW_SAMPLES`] multiply-adds per axis (≈ 0.1 ms).
     pub fn generate_to(
         &self,
         zmp_ref: &[[f64; 2]],
         initial: &CartState,
         out: &mut CartTrajectory,
+        cancel: &Cancel,
     ) -> Result<(), PreviewError> {
         check_plan(zmp_ref, initial)?;
         let n = zmp_ref.len();
@@ -298,6 +311,7 @@ impl PreviewGains {
         let mut s_prev = [a_inv * s[0], a_inv * s[1]];
         let mut u = [0.0; 2];
         for k in 0..n {
+            cancel.check()?;
             out.push(&self.cart, &s[0], &s[1]);
             if k + 1 == n {
                 break;
@@ -338,11 +352,12 @@ pub fn preview_control(
     params: &PreviewParams,
     zmp_ref: &[[f64; 2]],
     initial: &CartState,
+    cancel: &Cancel,
 ) -> Result<CartTrajectory, PreviewError> {
     check_plan(zmp_ref, initial)?;
     let gains = PreviewGains::new(cart, params)?;
     let mut out = CartTrajectory::default();
-    gains.generate_to(zmp_ref, initial, &mut out)?;
+    gains.generate_to(zmp_ref, initial, &mut out, cancel)?;
     Ok(out)
 }
 
@@ -524,8 +539,14 @@ mod tests {
         let cart = kajita_cart();
         let target = [0.05, -0.03];
         let zmp_ref = vec![target; 1200];
-        let traj = preview_control(&cart, &PreviewParams::default(), &zmp_ref, &CartState::at_rest([0.0, 0.0]))
-            .expect("generates");
+        let traj = preview_control(
+            &cart,
+            &PreviewParams::default(),
+            &zmp_ref,
+            &CartState::at_rest([0.0, 0.0]),
+            Cancel::never(),
+        )
+        .expect("generates");
         let last = traj.len() - 1;
         for (axis, t) in target.iter().enumerate() {
             assert!((traj.pos[last][axis] - t).abs() < 1e-6, "{:?}", traj.pos[last]);
@@ -533,8 +554,9 @@ mod tests {
             assert!((traj.zmp[last][axis] - t).abs() < 1e-6);
         }
         // At rest on a constant reference nothing moves at all.
-        let still = preview_control(&cart, &PreviewParams::default(), &zmp_ref, &CartState::at_rest(target))
-            .expect("generates");
+        let still =
+            preview_control(&cart, &PreviewParams::default(), &zmp_ref, &CartState::at_rest(target), Cancel::never())
+                .expect("generates");
         assert!(still.pos.iter().all(|p| (p[0] - target[0]).abs() < 1e-12 && (p[1] - target[1]).abs() < 1e-12));
     }
 
@@ -551,8 +573,14 @@ mod tests {
     fn steady_walking_tracks_the_footstep_reference_within_millimetres() {
         let cart = kajita_cart();
         let w = walk(10, cart.dt());
-        let traj = preview_control(&cart, &PreviewParams::default(), &w.zmp_ref, &CartState::at_rest(w.zmp_ref[0]))
-            .expect("generates");
+        let traj = preview_control(
+            &cart,
+            &PreviewParams::default(),
+            &w.zmp_ref,
+            &CartState::at_rest(w.zmp_ref[0]),
+            Cancel::never(),
+        )
+        .expect("generates");
         assert_eq!(traj.len(), w.zmp_ref.len());
         let first_single = w.single_support[0].0;
         let steady = max_error(&traj, &w.zmp_ref, first_single..w.zmp_ref.len());
@@ -580,7 +608,7 @@ mod tests {
         let initial = CartState::at_rest(w.zmp_ref[0]);
         let run = |preview_time| {
             let params = PreviewParams { preview_time, ..PreviewParams::default() };
-            let traj = preview_control(&cart, &params, &w.zmp_ref, &initial).expect("generates");
+            let traj = preview_control(&cart, &params, &w.zmp_ref, &initial, Cancel::never()).expect("generates");
             max_error(&traj, &w.zmp_ref, 0..w.zmp_ref.len())
         };
         let (with, without) = (run(DEFAULT_PREVIEW_TIME), run(0.0));
@@ -620,17 +648,23 @@ mod tests {
         let cart = kajita_cart();
         let p = PreviewParams::default();
         let rest = CartState::at_rest([0.0; 2]);
-        assert_eq!(preview_control(&cart, &p, &[], &rest), Err(PreviewError::Input(CartTableError::EmptyReference)));
         assert_eq!(
-            preview_control(&cart, &p, &[[0.0, 0.0], [f64::INFINITY, 0.0]], &rest),
+            preview_control(&cart, &p, &[], &rest, Cancel::never()),
+            Err(PreviewError::Input(CartTableError::EmptyReference))
+        );
+        assert_eq!(
+            preview_control(&cart, &p, &[[0.0, 0.0], [f64::INFINITY, 0.0]], &rest, Cancel::never()),
             Err(PreviewError::Input(CartTableError::NonFiniteReference { sample: 1 }))
         );
         let bad_r = PreviewParams { r: -1.0, ..p };
         assert!(matches!(
-            preview_control(&cart, &bad_r, &[[0.0; 2]], &rest),
+            preview_control(&cart, &bad_r, &[[0.0; 2]], &rest, Cancel::never()),
             Err(PreviewError::Parameter { name: "r", .. })
         ));
         let long = PreviewParams { preview_time: 1e9, ..p };
-        assert!(matches!(preview_control(&cart, &long, &[[0.0; 2]], &rest), Err(PreviewError::HorizonTooLong { .. })));
+        assert!(matches!(
+            preview_control(&cart, &long, &[[0.0; 2]], &rest, Cancel::never()),
+            Err(PreviewError::HorizonTooLong { .. })
+        ));
     }
 }

@@ -21,6 +21,7 @@ use super::preview_control::{PreviewError, PreviewGains, PreviewParams};
 use super::reference::{Soles, phase_polygons, reference_ramps, sample_ramps};
 use super::timeline::{Timeline, TimelineError};
 use super::zmp_qp::{SupportSchedule, ZmpQpError, ZmpQpParams, zmp_qp};
+use crate::api::cancel::{Cancel, Cancelled};
 use crate::kinematics::forward_kinematics;
 use crate::model::{Data, Model, Side};
 use nalgebra::{Isometry3, Vector2};
@@ -94,6 +95,14 @@ pub enum GaitError {
     Preview(PreviewError),
     /// The ZMP QP failed (infeasible, a margin too large, the solver gave up).
     Qp(ZmpQpError),
+    /// The caller's [`Cancel`] was set.
+    Cancelled,
+}
+
+impl From<Cancelled> for GaitError {
+    fn from(_: Cancelled) -> GaitError {
+        GaitError::Cancelled
+    }
 }
 
 /// What an iterative generator's solver reports.
@@ -193,10 +202,20 @@ pub fn check_reach(model: &Model, plan: &FootstepPlan, com_height: f64) -> Resul
     Ok(())
 }
 
-/// Solves a gait for a checked `plan` ([`FootstepPlan::check`]).
-pub fn solve(model: &Model, plan: &FootstepPlan, settings: &GaitSettings) -> Result<SolvedGait, GaitError> {
+/// Solves a gait for a checked `plan` ([`FootstepPlan::check`]), polling
+/// `cancel` between the stages and inside the iterative generators (preview
+/// control per sample, the ZMP QP per iteration). The analytic generators
+/// and the assembly are linear in the samples with small constants (under
+/// 30 ms for 60,000 samples) and are not interrupted.
+pub fn solve(
+    model: &Model,
+    plan: &FootstepPlan,
+    settings: &GaitSettings,
+    cancel: &Cancel,
+) -> Result<SolvedGait, GaitError> {
     let timeline = Timeline::new(plan, settings.dt).map_err(GaitError::Timeline)?;
     check_reach(model, plan, settings.com_height)?;
+    cancel.check()?;
     let soles = Soles::of(model);
     let z = settings.com_height;
     let omega = (settings.gravity / z).sqrt();
@@ -230,7 +249,7 @@ pub fn solve(model: &Model, plan: &FootstepPlan, settings: &GaitSettings) -> Res
                 CartTable::new(dt, z, settings.gravity).map_err(|e| GaitError::Preview(PreviewError::Input(e)))?;
             let gains = PreviewGains::new(&cart, params).map_err(GaitError::Preview)?;
             let mut traj = CartTrajectory::default();
-            gains.generate_to(&zmp, &CartState::at_rest(zmp[0]), &mut traj).map_err(GaitError::Preview)?;
+            gains.generate_to(&zmp, &CartState::at_rest(zmp[0]), &mut traj, cancel).map_err(GaitError::Preview)?;
             solver = Some(SolverInfo {
                 solver: "riccati",
                 status: "converged".into(),
@@ -247,7 +266,7 @@ pub fn solve(model: &Model, plan: &FootstepPlan, settings: &GaitSettings) -> Res
                 timeline.phases.iter().enumerate().flat_map(|(i, p)| std::iter::repeat_n(i, p.len())).collect();
             let schedule = SupportSchedule { polygons: &polygons, polygon_of_sample: &polygon_of_sample };
             let solution =
-                zmp_qp(&cart, params, &zmp, &schedule, &CartState::at_rest(zmp[0])).map_err(GaitError::Qp)?;
+                zmp_qp(&cart, params, &zmp, &schedule, &CartState::at_rest(zmp[0]), cancel).map_err(GaitError::Qp)?;
             let r = &solution.report;
             solver = Some(SolverInfo {
                 solver: "clarabel",
@@ -258,6 +277,7 @@ pub fn solve(model: &Model, plan: &FootstepPlan, settings: &GaitSettings) -> Res
             (plan.clone(), cart_motion(&solution.trajectory, z), zmp, None, None)
         }
     };
+    cancel.check()?;
     let pattern = assemble(walked, timeline, &soles, com, zmp_reference, settings);
     Ok(SolvedGait { pattern, nominal: plan.clone(), segments, transfers, omega, solver })
 }
@@ -296,7 +316,7 @@ mod tests {
 
     fn solve_itu(generator: Generator) -> SolvedGait {
         let model = preset("itu-biped").unwrap();
-        solve(model, &seed001_walk().plan(), &settings(generator)).unwrap()
+        solve(model, &seed001_walk().plan(), &settings(generator), Cancel::never()).unwrap()
     }
 
     /// The QP keeps every implied ZMP inside its support polygon shrunk by
@@ -364,12 +384,12 @@ mod tests {
         let mut long = seed001_walk();
         long.step_length = 1.5;
         assert!(matches!(
-            solve(model, &long.plan(), &settings(Generator::CapturePoint)),
+            solve(model, &long.plan(), &settings(Generator::CapturePoint), Cancel::never()),
             Err(GaitError::Unreachable { step: Some(0), .. })
         ));
         let mut s = settings(Generator::CapturePoint);
         s.com_height = 2.0;
-        assert!(matches!(solve(model, &seed001_walk().plan(), &s), Err(GaitError::ComHeight { .. })));
+        assert!(matches!(solve(model, &seed001_walk().plan(), &s, Cancel::never()), Err(GaitError::ComHeight { .. })));
     }
 
     /// The LIPM boundary conditions: at rest at the first and the last
@@ -395,7 +415,7 @@ mod tests {
     fn lipm_mid_walk_is_the_walking_primitive() {
         let model = preset("itu-biped").unwrap();
         let walk = WalkParameters { steps: 20, ..seed001_walk() };
-        let s = solve(model, &walk.plan(), &settings(Generator::Lipm)).unwrap();
+        let s = solve(model, &walk.plan(), &settings(Generator::Lipm), Cancel::never()).unwrap();
         let k = 10;
         let phase = s.pattern.timeline.phases[2 * k + 1];
         let soles = Soles::of(model);

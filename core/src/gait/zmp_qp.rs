@@ -72,6 +72,7 @@
 //! matters: `Qz` is per m², `R` per (m/s³)².
 
 use super::cart_table::{CartState, CartTable, CartTableError, CartTrajectory, check_plan};
+use crate::api::cancel::{Cancel, Cancelled};
 use crate::stability::polygon::{GEOMETRY_TOLERANCE, is_strictly_convex_ccw, signed_area};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolution, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -253,6 +254,14 @@ pub enum ZmpQpError {
         /// The solver's report.
         report: SolverReport,
     },
+    /// The caller's [`Cancel`] was set.
+    Cancelled,
+}
+
+impl From<Cancelled> for ZmpQpError {
+    fn from(_: Cancelled) -> Self {
+        Self::Cancelled
+    }
 }
 
 impl fmt::Display for ZmpQpError {
@@ -296,6 +305,7 @@ impl fmt::Display for ZmpQpError {
                 &format!("the solution's ZMP at sample {sample} is {:e} m outside its shrunk polygon", -slack),
                 report,
             ),
+            Self::Cancelled => Cancelled.fmt(f),
         }
     }
 }
@@ -486,14 +496,23 @@ impl Constraints {
 /// `zmp_ref` (one `[x, y]` per sample `k` at time `k·dt`, \[m\]) with the
 /// cart-table ZMP kept inside each sample's support polygon shrunk by
 /// `params.margin`, from `initial` to rest.
+///
+/// Polls `cancel` between the set-up stages and, through Clarabel's
+/// termination callback, once per interior-point iteration; a cancelled
+/// solve is [`ZmpQpError::Cancelled`]. Clarabel's own set-up (equilibration,
+/// ordering, symbolic factorisation) cannot be interrupted: it and one
+/// iteration are what a cancel may wait for (both grow with the samples;
+/// `core::api` caps them, [`crate::api::limits::MAX_ZMP_QP_SAMPLES`]).
 pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
     cart: &CartTable,
     params: &ZmpQpParams,
     zmp_ref: &[[f64; 2]],
     support: &SupportSchedule<P>,
     initial: &CartState,
+    cancel: &Cancel,
 ) -> Result<ZmpQpSolution, ZmpQpError> {
     let planes = check_inputs(cart, params, zmp_ref, support, initial)?;
+    cancel.check()?;
     let n = zmp_ref.len();
     let nvar = 8 * (n - 1) + 6;
     let (a, b, kappa) = (cart.a(), cart.b(), cart.zmp_factor());
@@ -514,6 +533,7 @@ pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
         }
     }
 
+    cancel.check()?;
     // Constraints A z + s = b: equalities (zero cone) first, then the
     // polygon edges (s ≥ 0).
     let edges: usize = support.polygon_of_sample[1..].iter().map(|&i| planes[i].len()).sum();
@@ -560,9 +580,11 @@ pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
             con.row(&entries, hp.slack(&pref));
         }
     }
+    cancel.check()?;
     let m = n_eq + edges;
     let p_mat = cost.into_csc(nvar, nvar);
     let a_mat = con.a.into_csc(m, nvar);
+    cancel.check()?;
     let q = vec![0.0; nvar];
     let cones = [SupportedConeT::ZeroConeT(n_eq), SupportedConeT::NonnegativeConeT(edges)];
     let settings = DefaultSettings {
@@ -576,11 +598,15 @@ pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
     };
     let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &con.b, &cones, settings)
         .map_err(|e| ZmpQpError::Setup(e.to_string()))?;
+    cancel.check()?;
+    let token = cancel.clone();
+    solver.set_termination_callback(move |_| token.is_cancelled());
     solver.solve();
     let sol = &solver.solution;
     let report = SolverReport::of(sol);
     match sol.status {
         SolverStatus::Solved | SolverStatus::AlmostSolved => {}
+        SolverStatus::CallbackTerminated => return Err(ZmpQpError::Cancelled),
         SolverStatus::PrimalInfeasible | SolverStatus::AlmostPrimalInfeasible => {
             return Err(ZmpQpError::Infeasible(report));
         }
@@ -632,7 +658,7 @@ mod tests {
 
     fn solve(w: &Walk, params: &ZmpQpParams) -> Result<ZmpQpSolution, ZmpQpError> {
         let support = SupportSchedule { polygons: &w.polygons, polygon_of_sample: &w.support };
-        zmp_qp(&cart(), params, &w.zmp_ref, &support, &CartState::at_rest(w.zmp_ref[0]))
+        zmp_qp(&cart(), params, &w.zmp_ref, &support, &CartState::at_rest(w.zmp_ref[0]), Cancel::never())
     }
 
     /// Signed distance to the shrunk polygon's nearest edge line, computed
@@ -727,7 +753,8 @@ mod tests {
         let zmp_ref = vec![[0.2, 0.0]; n];
         let support = SupportSchedule { polygons: &polygons, polygon_of_sample: &vec![0; n] };
         let params = ZmpQpParams::default();
-        let sol = zmp_qp(&cart(), &params, &zmp_ref, &support, &CartState::at_rest([0.0, 0.0])).expect("solves");
+        let sol = zmp_qp(&cart(), &params, &zmp_ref, &support, &CartState::at_rest([0.0, 0.0]), Cancel::never())
+            .expect("solves");
         let max_x = sol.trajectory.zmp.iter().map(|p| p[0]).fold(f64::NEG_INFINITY, f64::max);
         assert!(max_x <= 0.09 + INSIDE_TOL, "{max_x}");
         assert!(max_x >= 0.09 - 1e-6, "{max_x}: the constraint should bind");
@@ -761,7 +788,7 @@ mod tests {
         let zmp_ref = vec![[0.0, 0.0]; n];
         let support = SupportSchedule { polygons: &polygons, polygon_of_sample: &vec![0; n] };
         let initial = CartState { vel: [1.0, 0.0], ..CartState::at_rest([0.0, 0.0]) };
-        match zmp_qp(&cart(), &ZmpQpParams::default(), &zmp_ref, &support, &initial) {
+        match zmp_qp(&cart(), &ZmpQpParams::default(), &zmp_ref, &support, &initial, Cancel::never()) {
             Err(ZmpQpError::Infeasible(report)) => assert!(report.status.contains("Infeasible"), "{report:?}"),
             other => panic!("{other:?}"),
         }
@@ -784,7 +811,7 @@ mod tests {
         let p = ZmpQpParams::default();
         let rest = CartState::at_rest(w.zmp_ref[0]);
         let run = |polygons: &[Vec<Point2<f64>>], of: &[usize], zmp_ref: &[[f64; 2]], initial: &CartState| {
-            zmp_qp(&c, &p, zmp_ref, &SupportSchedule { polygons, polygon_of_sample: of }, initial)
+            zmp_qp(&c, &p, zmp_ref, &SupportSchedule { polygons, polygon_of_sample: of }, initial, Cancel::never())
         };
         let short = &w.support[..w.support.len() - 1];
         assert!(matches!(run(&w.polygons, short, &w.zmp_ref, &rest), Err(ZmpQpError::SupportLength { .. })));
@@ -812,7 +839,7 @@ mod tests {
         let bad = ZmpQpParams { jerk_weight: f64::NAN, ..p };
         let support = SupportSchedule { polygons: &w.polygons, polygon_of_sample: &w.support };
         assert!(matches!(
-            zmp_qp(&c, &bad, &w.zmp_ref, &support, &rest),
+            zmp_qp(&c, &bad, &w.zmp_ref, &support, &rest, Cancel::never()),
             Err(ZmpQpError::Parameter { name: "jerk_weight", .. })
         ));
     }

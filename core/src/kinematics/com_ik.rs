@@ -63,8 +63,21 @@
 //! and 3 × 3 systems are solved by Gaussian elimination with partial pivoting
 //! on the stack (no allocation, several times faster than a general LU).
 //!
+//! # Cancellation and cost
+//!
+//! Both methods poll the caller's [`Cancel`] once per iteration and stop
+//! with [`ComIkError::Cancelled`] once it is set. An iteration of `ccgd` is
+//! one evaluation of `c(p)` (both legs' IK, FK, the CoM); one of `newton` is
+//! at most `max_halvings + 1` evaluations and a `J_eff`, which costs about
+//! one more. An evaluation costs about as much as FK of `links + 16` links
+//! (the leg IK being the 16): 1.3 µs on FORREST's 13 links and 12.6 µs on a
+//! 253-link model, release build on the development machine — so a poll
+//! comes at least every 0.2 ms. `core::api` caps a request's total
+//! ([`crate::api::limits::MAX_COM_IK_WORK`]).
+//!
 //! Units: metres, radians.
 
+use crate::api::cancel::{Cancel, Cancelled};
 use crate::kinematics::leg_ik::{LegIkConfig, LegIkError, LegIkSetupError, LegIkSolution};
 use crate::kinematics::{LegIk, center_of_mass, com_jacobian, forward_kinematics, frame_jacobian_columns_to};
 use crate::model::{Data, Model, Side};
@@ -119,15 +132,19 @@ pub struct CcgdConfig {
     pub step: f64,
     /// Stop when `|G_error| < ε` \[m\]: 0.001 (Table 3, `G_prec`).
     pub tolerance: f64,
-    /// Iteration cap: 10 000, i.e. 10 m of pelvis travel at the default
-    /// step — far beyond any reachable target, so hitting it means the
-    /// method oscillates (`ε` too small for `a`).
+    /// Iteration cap: 500, i.e. 0.5 m of pelvis travel at the default
+    /// step — more than a start from the zero pose's base offset needs (87
+    /// iterations from 8.7 cm, tested), and beyond what the presets' legs
+    /// reach, so hitting it means the method oscillates (`ε` too small for
+    /// `a`) or the step is too small for the start. (10 000 until the API
+    /// capped a request's total work, [`crate::api::limits::MAX_COM_IK_WORK`]:
+    /// at 10 000 a 2 000-sample trajectory's cap alone exceeded it.)
     pub max_iterations: usize,
 }
 
 impl Default for CcgdConfig {
     fn default() -> Self {
-        CcgdConfig { step: 0.001, tolerance: 0.001, max_iterations: 10_000 }
+        CcgdConfig { step: 0.001, tolerance: 0.001, max_iterations: 500 }
     }
 }
 
@@ -235,6 +252,14 @@ pub enum ComIkError {
     /// A target, the start position or a parameter is not finite or not
     /// positive.
     InvalidInput(&'static str),
+    /// The caller's [`Cancel`] was set; `q` holds the last iterate.
+    Cancelled,
+}
+
+impl From<Cancelled> for ComIkError {
+    fn from(_: Cancelled) -> ComIkError {
+        ComIkError::Cancelled
+    }
 }
 
 impl fmt::Display for ComIkError {
@@ -263,6 +288,7 @@ impl fmt::Display for ComIkError {
                 write!(f, "CoM IK (newton) needs 6-joint legs; the {} leg has another count", side.name())
             }
             ComIkError::InvalidInput(what) => write!(f, "CoM IK: {what}"),
+            ComIkError::Cancelled => write!(f, "CoM IK: {Cancelled}"),
         }
     }
 }
@@ -322,6 +348,7 @@ impl ComIk {
         config: &CcgdConfig,
         base_position: &Vector3<f64>,
         q: &mut [f64],
+        cancel: &Cancel,
     ) -> Result<ComIkSolution, ComIkError> {
         check_inputs(target, base_position)?;
         if !(config.step > 0.0 && config.step.is_finite() && config.tolerance > 0.0 && config.tolerance.is_finite()) {
@@ -349,6 +376,7 @@ impl ComIk {
                     best_base_position: best_p,
                 });
             }
+            cancel.check()?;
             // Eqs 19–20 (and Table 2 line 12: the other hip follows rigidly).
             p += error * (config.step / residual);
             eval = self.evaluate(model, target, &p, q)?;
@@ -369,6 +397,7 @@ impl ComIk {
         config: &NewtonConfig,
         base_position: &Vector3<f64>,
         q: &mut [f64],
+        cancel: &Cancel,
     ) -> Result<ComIkSolution, ComIkError> {
         check_inputs(target, base_position)?;
         if !(config.tolerance > 0.0 && config.tolerance.is_finite()) {
@@ -392,6 +421,7 @@ impl ComIk {
                     best_base_position: p,
                 });
             }
+            cancel.check()?;
             let singular = |matrix| ComIkError::Singular { matrix, iterations, residual, base_position: p };
             let j_eff = self.effective_jacobian_here(model).map_err(singular)?;
             let step = solve_checked(j_eff.transpose().into(), [[error.x], [error.y], [error.z]])
@@ -652,7 +682,7 @@ mod tests {
             let mut counts = Vec::new();
             for k in 0..=SAMPLES {
                 let t = target(stance, sway(stance, k, SAMPLES), 0.0);
-                let sol = ik.newton(m, &t, &NewtonConfig::default(), &p, &mut q).unwrap();
+                let sol = ik.newton(m, &t, &NewtonConfig::default(), &p, &mut q, Cancel::never()).unwrap();
                 assert!(sol.residual <= 1e-9, "{} sample {k}: {:e}", stance.id, sol.residual);
                 let (dc, dp, dr) = check_result(m, &t, &sol, &q);
                 assert!(dc <= 1e-9 && dp <= 1e-9 && dr <= 1e-9, "{} sample {k}: {dc:e} {dp:e} {dr:e}", stance.id);
@@ -689,7 +719,7 @@ mod tests {
             let mut worst: f64 = 0.0;
             for k in 0..=SAMPLES {
                 let t = target(stance, sway(stance, k, SAMPLES), 0.0);
-                let sol = ik.ccgd(m, &t, &cfg, &p, &mut q).unwrap();
+                let sol = ik.ccgd(m, &t, &cfg, &p, &mut q, Cancel::never()).unwrap();
                 assert!(sol.residual < cfg.tolerance, "{} sample {k}: {}", stance.id, sol.residual);
                 let (dc, dp, dr) = check_result(m, &t, &sol, &q);
                 assert!((dc - sol.residual).abs() < 1e-12 && dp <= 1e-9 && dr <= 1e-9, "{} {k}", stance.id);
@@ -720,10 +750,13 @@ mod tests {
             let mut ik = ComIk::new(m).unwrap();
             let mut q = vec![0.0; m.nq()];
             let t = target(stance, sway(stance, 0, 1), 0.0);
-            let exact = ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q).unwrap().base_position;
+            let exact = ik
+                .newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q, Cancel::never())
+                .unwrap()
+                .base_position;
             let start = exact + Vector3::new(0.05, 0.05, -0.05);
-            let ccgd = ik.ccgd(m, &t, &CcgdConfig::default(), &start, &mut q).unwrap();
-            let newton = ik.newton(m, &t, &NewtonConfig::default(), &start, &mut q).unwrap();
+            let ccgd = ik.ccgd(m, &t, &CcgdConfig::default(), &start, &mut q, Cancel::never()).unwrap();
+            let newton = ik.newton(m, &t, &NewtonConfig::default(), &start, &mut q, Cancel::never()).unwrap();
             eprintln!(
                 "{}: cold start 8.7 cm: ccgd {} iterations (residual {:.2e} m, base {:.2e} m from the exact one), newton {} (residual {:.1e} m)",
                 stance.id,
@@ -751,7 +784,7 @@ mod tests {
             let mut q = vec![0.0; m.nq()];
             let t = target(stance, sway(stance, 7, SAMPLES), 0.0);
             let cfg = CcgdConfig { step: 1e-3, tolerance: 1e-5, max_iterations: 500 };
-            match ik.ccgd(m, &t, &cfg, &stance.start, &mut q) {
+            match ik.ccgd(m, &t, &cfg, &stance.start, &mut q, Cancel::never()) {
                 Err(ComIkError::NotConverged { method: ComIkMethod::Ccgd, iterations, best_residual, .. }) => {
                     eprintln!("{}: ccgd with ε = 1e-5, a = 1e-3: best residual {best_residual:.2e} m", stance.id);
                     assert_eq!(iterations, 500);
@@ -776,7 +809,7 @@ mod tests {
         let t = target(stance, sway(stance, 10, SAMPLES), 0.0);
         let cfg = CcgdConfig::default();
         let mut q = vec![0.0; m.nq()];
-        let ours = ik.ccgd(m, &t, &cfg, &stance.start, &mut q).unwrap();
+        let ours = ik.ccgd(m, &t, &cfg, &stance.start, &mut q, Cancel::never()).unwrap();
         // Literal Table 2 (index 1 = left, 2 = right; hips in the world).
         let hip_offset = |side: Side| ik.leg(side).analytic().unwrap().hip;
         let y0 = hip_offset(Side::Left).y;
@@ -827,7 +860,7 @@ mod tests {
             let mut q = vec![0.0; m.nq()];
             let t = target(stance, sway(stance, 13, SAMPLES), 0.4);
             let start = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.4) * stance.start;
-            let p = ik.newton(m, &t, &NewtonConfig::default(), &start, &mut q).unwrap().base_position;
+            let p = ik.newton(m, &t, &NewtonConfig::default(), &start, &mut q, Cancel::never()).unwrap().base_position;
             let j = ik.effective_jacobian(m, &t, &p, &mut q).unwrap();
             let h = 1e-5;
             let mut fd = Matrix3::zeros();
@@ -862,7 +895,7 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
-        match ik.newton(m, &t, &NewtonConfig::default(), &straight, &mut q) {
+        match ik.newton(m, &t, &NewtonConfig::default(), &straight, &mut q, Cancel::never()) {
             Err(ComIkError::Singular { .. }) => {}
             other => panic!("{other:?}"),
         }
@@ -882,14 +915,14 @@ mod tests {
         let mut ik = ComIk::new(m).unwrap();
         let mut q = vec![0.0; m.nq()];
         let t = target(stance, Point3::new(0.0, 0.0, 0.45), 0.0);
-        let sol = ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q).unwrap();
+        let sol = ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q, Cancel::never()).unwrap();
         let knee = q[ik.leg(Side::Left).joints()[3]];
         let hip = sol.base_position.z + ik.leg(Side::Left).analytic().unwrap().hip.z;
         eprintln!("itu CoG 0.45 m: hips at {hip:.4} m, knee {knee:.4} rad after {} iterations", sol.iterations);
         assert!(sol.residual < 1e-9 && (hip - 0.826).abs() < 0.015 && (knee - 0.902).abs() < 0.1, "{hip} {knee}");
         let t = target(stance, Point3::new(0.0, 0.0, 0.50), 0.0);
-        let newton = ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q);
-        let ccgd = ik.ccgd(m, &t, &CcgdConfig::default(), &stance.start, &mut q);
+        let newton = ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q, Cancel::never());
+        let ccgd = ik.ccgd(m, &t, &CcgdConfig::default(), &stance.start, &mut q, Cancel::never());
         eprintln!("itu CoG 0.50 m: newton {newton:?}\nccgd {ccgd:?}");
         for r in [newton, ccgd] {
             match r {
@@ -915,10 +948,10 @@ mod tests {
             let r = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
             let t = target(stance, r * sway(stance, 20, SAMPLES), yaw);
             let start = r * stance.start;
-            let newton = ik.newton(m, &t, &NewtonConfig::default(), &start, &mut q).unwrap();
+            let newton = ik.newton(m, &t, &NewtonConfig::default(), &start, &mut q, Cancel::never()).unwrap();
             let (dc, dp, dr) = check_result(m, &t, &newton, &q);
             assert!(dc <= 1e-9 && dp <= 1e-9 && dr <= 1e-9, "{}: {dc:e} {dp:e} {dr:e}", stance.id);
-            let ccgd = ik.ccgd(m, &t, &CcgdConfig::default(), &start, &mut q).unwrap();
+            let ccgd = ik.ccgd(m, &t, &CcgdConfig::default(), &start, &mut q, Cancel::never()).unwrap();
             let (dc, dp, dr) = check_result(m, &t, &ccgd, &q);
             assert!(dc < 1e-3 && dp <= 1e-9 && dr <= 1e-9, "{}: {dc:e} {dp:e} {dr:e}", stance.id);
         }
@@ -931,12 +964,12 @@ mod tests {
         let mut q = vec![0.0; m.nq()];
         let stance = &STANCES[0];
         let mut t = target(stance, Point3::new(0.0, 0.0, f64::NAN), 0.0);
-        let r = ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q);
+        let r = ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q, Cancel::never());
         assert!(matches!(r, Err(ComIkError::InvalidInput(_))), "{r:?}");
         t.com.z = 0.75;
-        let r = ik.ccgd(m, &t, &CcgdConfig::default(), &Vector3::new(0.0, f64::INFINITY, 0.0), &mut q);
+        let r = ik.ccgd(m, &t, &CcgdConfig::default(), &Vector3::new(0.0, f64::INFINITY, 0.0), &mut q, Cancel::never());
         assert!(matches!(r, Err(ComIkError::InvalidInput(_))), "{r:?}");
-        let r = ik.ccgd(m, &t, &CcgdConfig { step: 0.0, ..Default::default() }, &stance.start, &mut q);
+        let r = ik.ccgd(m, &t, &CcgdConfig { step: 0.0, ..Default::default() }, &stance.start, &mut q, Cancel::never());
         assert!(matches!(r, Err(ComIkError::InvalidInput(_))), "{r:?}");
     }
 
@@ -983,11 +1016,11 @@ mod tests {
         let mut p = stance.start;
         for k in 0..=20 {
             let t = target(&stance, sway(&stance, k, 20), 0.0);
-            let newton = ik.newton(&m, &t, &NewtonConfig::default(), &p, &mut q).unwrap();
+            let newton = ik.newton(&m, &t, &NewtonConfig::default(), &p, &mut q, Cancel::never()).unwrap();
             let (dc, dp, dr) = check_result(&m, &t, &newton, &q);
             assert!(newton.residual < 1e-9 && dc < 1e-9 && dp < 1e-9 && dr < 1e-9, "{k}: {dc:e} {dp:e} {dr:e}");
             assert!(matches!(newton.left.method, crate::kinematics::leg_ik::LegIkMethod::Dls { .. }));
-            let ccgd = ik.ccgd(&m, &t, &CcgdConfig::default(), &p, &mut q).unwrap();
+            let ccgd = ik.ccgd(&m, &t, &CcgdConfig::default(), &p, &mut q, Cancel::never()).unwrap();
             let (dc, dp, dr) = check_result(&m, &t, &ccgd, &q);
             assert!(dc < 1e-3 && dp < 1e-9 && dr < 1e-9, "{k}: {dc:e} {dp:e} {dr:e}");
             assert_eq!(q[arm], 0.3);

@@ -219,6 +219,14 @@ pub enum ParallelogramError {
         /// The CoG condition's residual at the last iterate \[m\].
         residual: f64,
     },
+    /// The caller's [`Cancel`](crate::api::Cancel) was set.
+    Cancelled,
+}
+
+impl From<crate::api::Cancelled> for ParallelogramError {
+    fn from(_: crate::api::Cancelled) -> Self {
+        Self::Cancelled
+    }
 }
 
 impl fmt::Display for ParallelogramError {
@@ -269,6 +277,7 @@ impl fmt::Display for ParallelogramError {
             Self::NotConverged { iterations, residual } => {
                 write!(f, "the exact CoG solve did not converge in {iterations} iterations (residual {residual} m)")
             }
+            Self::Cancelled => crate::api::Cancelled.fmt(f),
         }
     }
 }

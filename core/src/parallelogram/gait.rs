@@ -68,6 +68,7 @@ use super::forward::{Coordinates, FramePoints, Joint, SagittalPoint};
 use super::loads::{Contact, Loads, loads};
 use super::model::{PRESET_BASE_HEIGHT_M, ParallelogramModel};
 use super::slope::{Configuration, ConfigurationInput, Method, configuration};
+use crate::api::cancel::Cancel;
 use crate::model::Side;
 
 /// Most samples in one gait.
@@ -131,7 +132,8 @@ impl GaitParams {
         (total / self.dt - 1e-9).ceil().max(0.0) as usize + 1
     }
 
-    fn check(&self) -> Result<(), ParallelogramError> {
+    /// Checks every parameter (what [`gait`] does first).
+    pub fn check(&self) -> Result<(), ParallelogramError> {
         let above_zero = [0.0, f64::MAX];
         checked(self.step_length, Quantity::StepLength, above_zero, |x| x > 0.0)?;
         checked(self.step_height, Quantity::StepHeight, above_zero, |x| x > 0.0)?;
@@ -266,8 +268,8 @@ fn offset(points: &FramePoints, by: SagittalPoint) -> FramePoints {
 
 /// Generates the static gait of `params` for `model` (module doc). The
 /// first configuration that cannot be solved is the error, with its step,
-/// phase and time.
-pub fn gait(model: &ParallelogramModel, params: &GaitParams) -> Result<Gait, ParallelogramError> {
+/// phase and time. Polls `cancel` at every sample.
+pub fn gait(model: &ParallelogramModel, params: &GaitParams, cancel: &Cancel) -> Result<Gait, ParallelogramError> {
     params.check()?;
     let n = params.sample_count();
     let total = params.step_duration() * params.steps as f64;
@@ -275,6 +277,7 @@ pub fn gait(model: &ParallelogramModel, params: &GaitParams) -> Result<Gait, Par
     let tan = params.slope.tan();
     let mut samples: Vec<GaitSample> = Vec::with_capacity(n);
     for k in 0..n {
+        cancel.check()?;
         let t = (k as f64 * params.dt).min(total);
         let (step, phase, tau) = locate(params, t);
         let (feet, target, contact, stance) = plan(params, step, phase, tau);
@@ -375,7 +378,7 @@ mod tests {
     fn preset_on(slope_deg: f64) -> Gait {
         let m = ParallelogramModel::preset();
         let p = GaitParams { slope: slope_deg.to_radians(), ..GaitParams::preset() };
-        gait(&m, &p).unwrap_or_else(|e| panic!("{slope_deg}°: {e}"))
+        gait(&m, &p, Cancel::never()).unwrap_or_else(|e| panic!("{slope_deg}°: {e}"))
     }
 
     #[test]
@@ -431,7 +434,7 @@ mod tests {
     fn exact_method_puts_the_projection_on_the_target() {
         let m = ParallelogramModel::preset();
         let p = GaitParams { slope: 8f64.to_radians(), method: Method::Exact, ..GaitParams::preset() };
-        let g = gait(&m, &p).unwrap();
+        let g = gait(&m, &p, Cancel::never()).unwrap();
         // Newton–bisection to 4ε in α: 1e-15 m.
         assert!(g.max_cog_deviation.0 < 1e-15, "{:?}", g.max_cog_deviation);
     }
@@ -486,7 +489,7 @@ mod tests {
             (GaitParams { slope: 2.0, ..GaitParams::preset() }, Quantity::Slope),
         ];
         for (p, q) in cases {
-            match gait(&m, &p) {
+            match gait(&m, &p, Cancel::never()) {
                 Err(ParallelogramError::OutOfRange { quantity, .. } | ParallelogramError::NonFinite { quantity }) => {
                     assert_eq!(quantity, q)
                 }
@@ -495,7 +498,7 @@ mod tests {
         }
         // A step too long for the legs: the error names the sample.
         let p = GaitParams { step_length: 0.3, ..GaitParams::preset() };
-        match gait(&m, &p) {
+        match gait(&m, &p, Cancel::never()) {
             Err(ParallelogramError::AtSample { step: 1, phase, .. }) => assert!(phase >= 3),
             other => panic!("{other:?}"),
         }

@@ -184,6 +184,7 @@ use super::forward::{Joint, Part, Pose};
 use super::model::{PRESET_BASE_HEIGHT_M, ParallelogramModel};
 use super::slope::{Configuration, ConfigurationInput, Method, configuration};
 use crate::STANDARD_GRAVITY;
+use crate::api::cancel::Cancel;
 use crate::model::Side;
 use std::f64::consts::{FRAC_PI_6, PI};
 
@@ -548,8 +549,8 @@ pub struct Turn {
 /// quantity named; [`TurnParams::check`]), the stance configuration's own
 /// errors unchanged, and [`ParallelogramError::InvalidModel`] on field
 /// `masses` for a model so heavy or large that a torque overflows. Allocates
-/// only the samples, once.
-pub fn turn(model: &ParallelogramModel, params: &TurnParams) -> Result<Turn, ParallelogramError> {
+/// only the samples, once. Polls `cancel` at every sample.
+pub fn turn(model: &ParallelogramModel, params: &TurnParams, cancel: &Cancel) -> Result<Turn, ParallelogramError> {
     let intervals = params.check()?;
     let stance = configuration(model, &params.stance_input(), params.method)?;
     let inertia = yaw_inertia(model, &stance.pose, params.stance, params.track, params.sole_width);
@@ -561,6 +562,7 @@ pub fn turn(model: &ParallelogramModel, params: &TurnParams) -> Result<Turn, Par
     let mut samples = Vec::with_capacity(intervals + 1);
     let (mut peak, mut peak_time, mut finite_torques) = (0.0f64, 0.0, true);
     for k in 0..=intervals {
+        cancel.check()?;
         let t = if k == intervals { duration } else { (k as f64 * params.dt).min(duration) };
         let s = profile.state(angle, duration, t);
         let torque = yaw * s.acceleration - gravity_moment(inertia.mass, params.slope, inertia.cog_offset, s.psi);
@@ -756,9 +758,9 @@ mod tests {
             assert!((y.soles - 0.2 * (0.0144 + 0.0064) / 12.0).abs() < 1e-18);
             assert!(y.cog_offset[0].abs() < 1e-16 && (y.cog_offset[1] - r_y).abs() < 1e-16, "{:?}", y.cog_offset);
             assert!((y.mass - 0.92).abs() < 1e-15);
-            let t = turn(&model, &params).unwrap();
+            let t = turn(&model, &params, Cancel::never()).unwrap();
             assert_eq!((t.yaw_inertia, t.yaw_inertia_source), (y.total(), YawInertiaSource::Computed));
-            let given = turn(&model, &TurnParams { yaw_inertia: Some(0.01), ..params }).unwrap();
+            let given = turn(&model, &TurnParams { yaw_inertia: Some(0.01), ..params }, Cancel::never()).unwrap();
             assert_eq!((given.yaw_inertia, given.yaw_inertia_source), (0.01, YawInertiaSource::Given));
             assert_eq!(given.inertia, t.inertia);
         }
@@ -776,7 +778,7 @@ mod tests {
         for stance in Side::BOTH {
             for profile in [TurnProfile::Quintic, TurnProfile::Trapezoid { ramp: 0.3 }] {
                 let params = TurnParams { stance, profile, lift: 0.01, ..TurnParams::paper() };
-                let t = turn(&model, &params).unwrap();
+                let t = turn(&model, &params, Cancel::never()).unwrap();
                 assert_eq!(t.samples.len(), 201);
                 for s in &t.samples {
                     let want = t.yaw_inertia * s.acceleration;
@@ -816,7 +818,7 @@ mod tests {
         let slope = 8f64.to_radians();
         for stance in Side::BOTH {
             let params = TurnParams { stance, slope, ..TurnParams::paper() };
-            let t = turn(&model, &params).unwrap();
+            let t = turn(&model, &params, Cancel::never()).unwrap();
             let left = m.ch_l + m.n_l + m.u_l;
             let right = m.u_p + m.n_p + m.ch_p;
             let y_c = 0.03 * (left - right) / total;
@@ -853,15 +855,15 @@ mod tests {
     #[test]
     fn slip_limit_by_hand() {
         let model = ParallelogramModel::preset();
-        let flat = turn(&model, &TurnParams::paper()).unwrap();
+        let flat = turn(&model, &TurnParams::paper(), Cancel::never()).unwrap();
         let want = 0.8 * 0.902 * 9.80665 * 2.0 / 3.0 * 0.02;
         assert!((flat.slip_torque - want).abs() < 1e-15 && (want - 0.0943530).abs() < 1e-7, "{}", flat.slip_torque);
         assert_eq!(flat.slip_margin, Some(flat.slip_torque / flat.peak_torque));
         assert!(!flat.slips);
         let slope = 8f64.to_radians();
-        let sloped = turn(&model, &TurnParams { slope, ..TurnParams::paper() }).unwrap();
+        let sloped = turn(&model, &TurnParams { slope, ..TurnParams::paper() }, Cancel::never()).unwrap();
         assert!((sloped.slip_torque - want * slope.cos()).abs() < 1e-15);
-        let tiny = turn(&model, &TurnParams { pad_radius: 1e-6, ..TurnParams::paper() }).unwrap();
+        let tiny = turn(&model, &TurnParams { pad_radius: 1e-6, ..TurnParams::paper() }, Cancel::never()).unwrap();
         assert!(tiny.slips && tiny.slip_margin.is_some_and(|m| m < 1.0));
     }
 
@@ -874,7 +876,7 @@ mod tests {
     fn sample_times() {
         let model = ParallelogramModel::preset();
         for (dt, n) in [(0.01, 200), (0.03, 67), (2.0 / (200.0 + 1e-12), 200), (5.0, 1), (2.0 / 99_999.0, 99_999)] {
-            let t = turn(&model, &TurnParams { dt, ..TurnParams::paper() }).unwrap();
+            let t = turn(&model, &TurnParams { dt, ..TurnParams::paper() }, Cancel::never()).unwrap();
             assert_eq!(t.samples.len(), n + 1, "dt = {dt}");
             assert_eq!(t.samples.capacity(), n + 1);
             assert_eq!(t.samples[n].t, 2.0);
@@ -923,7 +925,7 @@ mod tests {
             (TurnParams { yaw_inertia: Some(1e7), ..base }, Quantity::YawInertia),
         ];
         for (params, quantity) in cases {
-            match turn(&model, &params) {
+            match turn(&model, &params, Cancel::never()) {
                 Err(ParallelogramError::OutOfRange { quantity: q, value, range }) => {
                     assert_eq!(q, quantity, "{params:?}");
                     assert!(range[0] <= range[1] && range.iter().all(|r| r.is_finite()), "{range:?}");
@@ -932,7 +934,7 @@ mod tests {
                 other => panic!("{params:?}: {other:?}"),
             }
         }
-        let e = turn(&model, &TurnParams { dt: 1e-6, ..base }).unwrap_err();
+        let e = turn(&model, &TurnParams { dt: 1e-6, ..base }, Cancel::never()).unwrap_err();
         assert_eq!(
             e,
             ParallelogramError::OutOfRange { quantity: Quantity::Dt, value: 1e-6, range: [2.0 / 99_999.0, f64::MAX] }
@@ -941,7 +943,7 @@ mod tests {
         let high = TurnParams { lift: 0.08, ..base };
         let want = configuration(&model, &high.stance_input(), Method::TwoPass).unwrap_err();
         assert!(matches!(want, ParallelogramError::Limit { quantity: Quantity::VL, .. }), "{want}");
-        assert_eq!(turn(&model, &high).unwrap_err(), want);
+        assert_eq!(turn(&model, &high, Cancel::never()).unwrap_err(), want);
     }
 
     /// NaN and ±∞ in each field give NonFinite naming its quantity; huge,
@@ -970,13 +972,17 @@ mod tests {
             for v in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
                 let mut p = base;
                 set(&mut p, v);
-                assert_eq!(turn(&model, &p).unwrap_err(), ParallelogramError::NonFinite { quantity }, "{p:?}");
+                assert_eq!(
+                    turn(&model, &p, Cancel::never()).unwrap_err(),
+                    ParallelogramError::NonFinite { quantity },
+                    "{p:?}"
+                );
             }
             for v in [-1e308, -1.0, -1e-300, 0.0, 5e-324, 1e-300, 1e-3, 0.005, 0.5, 1.0, PI, 1e3, 1e308, f64::MAX] {
                 for stance in Side::BOTH {
                     let mut p = TurnParams { stance, ..base };
                     set(&mut p, v);
-                    if let Ok(t) = turn(&model, &p) {
+                    if let Ok(t) = turn(&model, &p, Cancel::never()) {
                         assert!(
                             t.samples
                                 .iter()
@@ -991,7 +997,7 @@ mod tests {
         heavy.masses =
             Masses { ch_l: 1e307, n_l: 1e307, u_l: 1e307, z: 1e307, h: 1e307, u_p: 1e307, n_p: 1e307, ch_p: 1e307 };
         let heavy = ParallelogramModel::new(heavy).unwrap();
-        let e = turn(&heavy, &base).unwrap_err();
+        let e = turn(&heavy, &base, Cancel::never()).unwrap_err();
         assert!(matches!(&e, ParallelogramError::InvalidModel { problems } if problems[0].field == "masses"), "{e}");
     }
 
@@ -1006,7 +1012,7 @@ mod tests {
     fn paper_case_on_the_preset() {
         let model = ParallelogramModel::preset();
         let paper = TurnParams::paper();
-        let q = turn(&model, &paper).unwrap();
+        let q = turn(&model, &paper, Cancel::never()).unwrap();
         let y = q.inertia;
         eprintln!(
             "I_point = {:.6e}, I_soles = {:.6e}, I = {:.6e} kg·m², r0 = {:?} m, m = {} kg",
@@ -1024,7 +1030,8 @@ mod tests {
         eprintln!("slip torque {:.4} N·mm, quintic margin {:?}", q.slip_torque * 1e3, q.slip_margin);
         let mut margins = Vec::new();
         for ramp in [0.5, 0.1, 0.01] {
-            let t = turn(&model, &TurnParams { profile: TurnProfile::Trapezoid { ramp }, ..paper }).unwrap();
+            let t = turn(&model, &TurnParams { profile: TurnProfile::Trapezoid { ramp }, ..paper }, Cancel::never())
+                .unwrap();
             eprintln!(
                 "trapezoid r = {ramp} s: peak {:.6} N·mm, rate {:.6} rad/s, margin {:?}",
                 t.peak_torque * 1e3,
@@ -1038,9 +1045,10 @@ mod tests {
         let (i, a, t_end) = (q.yaw_inertia, FRAC_PI_6, 2.0);
         for target in [28.5e-3, 3.4 * 9.80665e-3 * 10.0] {
             let ramp = 0.5 * (t_end - (t_end * t_end - 4.0 * i * a / target).sqrt());
-            let t = turn(&model, &TurnParams { profile: TurnProfile::Trapezoid { ramp }, ..paper }).unwrap();
+            let t = turn(&model, &TurnParams { profile: TurnProfile::Trapezoid { ramp }, ..paper }, Cancel::never())
+                .unwrap();
             eprintln!(
-                "ramp for {:.2} N·mm: {:.6} ms (peak through turn(): {:.6} N·mm, slips: {})",
+                "ramp for {:.2} N·mm: {:.6} ms (peak through turn(Cancel::never()): {:.6} N·mm, slips: {})",
                 target * 1e3,
                 ramp * 1e3,
                 t.peak_torque * 1e3,
@@ -1048,7 +1056,7 @@ mod tests {
             );
             assert!(rel(t.peak_torque, target) < 1e-9);
         }
-        let sloped = turn(&model, &TurnParams { slope: 8f64.to_radians(), ..paper }).unwrap();
+        let sloped = turn(&model, &TurnParams { slope: 8f64.to_radians(), ..paper }, Cancel::never()).unwrap();
         eprintln!(
             "quintic on 8° uphill: r0 = {:?} m, peak {:.6} N·mm at t = {} s, margin {:?}",
             sloped.inertia.cog_offset,

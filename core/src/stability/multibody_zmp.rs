@@ -86,6 +86,7 @@
 //!
 //! Units: kg, m, s, N, N·m; ZMP in metres on the world ground plane.
 
+use crate::api::cancel::{Cancel, Cancelled};
 use crate::dynamics::{BaseMotion, MotionData, forward_motion};
 use crate::gait::joints::{JointTrajectory, differentiate};
 use crate::gait::swing::wrap;
@@ -365,6 +366,14 @@ pub enum MotionError {
     BadDt(f64),
     /// Gravity is not a finite positive number \[m/s²\].
     BadGravity(f64),
+    /// The caller's [`Cancel`] was set.
+    Cancelled,
+}
+
+impl From<Cancelled> for MotionError {
+    fn from(_: Cancelled) -> Self {
+        Self::Cancelled
+    }
 }
 
 /// Fewest samples: the one-sided second differences at the ends use four.
@@ -378,6 +387,7 @@ impl fmt::Display for MotionError {
             Self::TooFewSamples { samples, min } => write!(f, "{samples} samples; at least {min} are needed"),
             Self::BadDt(dt) => write!(f, "dt = {dt} s must be finite and > 0"),
             Self::BadGravity(g) => write!(f, "gravity {g} m/s² is out of range"),
+            Self::Cancelled => Cancelled.fmt(f),
         }
     }
 }
@@ -439,12 +449,14 @@ fn check(motion: &SampledMotion, model: &Model, planned: &[[f64; 2]], gravity: f
 ///
 /// The base's velocity and acceleration come from central differences of
 /// its sampled position and (unwrapped) yaw (module doc). Allocates the
-/// result and one set of difference buffers, nothing per sample.
+/// result and one set of difference buffers, nothing per sample. Polls
+/// `cancel` at every sample.
 pub fn multibody_zmp_trajectory(
     model: &Model,
     motion: &SampledMotion,
     planned: &[[f64; 2]],
     gravity: f64,
+    cancel: &Cancel,
 ) -> Result<ZmpTrajectory, MotionError> {
     check(motion, model, planned, gravity)?;
     let (n, nq) = (motion.samples(), model.nq());
@@ -465,6 +477,7 @@ pub fn multibody_zmp_trajectory(
     };
     let mut sum_of_squares = 0.0;
     for (k, base) in bases.iter().enumerate() {
+        cancel.check()?;
         let joints = k * nq..(k + 1) * nq;
         forward_motion(
             model,
@@ -721,7 +734,7 @@ mod tests {
         let q = vec![0.2; 2 * n];
         let zero = vec![0.0; 2 * n];
         let motion = SampledMotion { nq: 2, q: &q, qd: &zero, qdd: &zero, base: &base, base_yaw: &yaw, dt };
-        let out = multibody_zmp_trajectory(&model, &motion, &planned, G).unwrap();
+        let out = multibody_zmp_trajectory(&model, &motion, &planned, G, Cancel::never()).unwrap();
         assert_eq!(out.deviation.compared, n);
         assert!(out.deviation.max < 1e-9, "{:?}", out.deviation);
         assert!(out.deviation.rms <= out.deviation.max);
@@ -734,7 +747,7 @@ mod tests {
         let n = 6;
         let (q, base, yaw, planned) = (vec![0.0; 2 * n], vec![[0.0, 0.0, 0.7]; n], vec![0.0; n], vec![[0.0; 2]; n]);
         let ok = SampledMotion { nq: 2, q: &q, qd: &q, qdd: &q, base: &base, base_yaw: &yaw, dt: 0.01 };
-        assert!(multibody_zmp_trajectory(&model, &ok, &planned, G).is_ok());
+        assert!(multibody_zmp_trajectory(&model, &ok, &planned, G, Cancel::never()).is_ok());
         let mut nan = q.clone();
         nan[7] = f64::NAN;
         let cases: [(SampledMotion, &[[f64; 2]], f64, MotionError); 6] = [
@@ -756,7 +769,11 @@ mod tests {
             ),
         ];
         for (motion, planned, g, want) in cases {
-            assert_eq!(multibody_zmp_trajectory(&model, &motion, planned, g), Err(want.clone()), "{want:?}");
+            assert_eq!(
+                multibody_zmp_trajectory(&model, &motion, planned, g, Cancel::never()),
+                Err(want.clone()),
+                "{want:?}"
+            );
         }
     }
 
@@ -794,11 +811,12 @@ mod tests {
             gravity: G,
             generator: Generator::ExtendedCapturePoint(EcpParams::default(), None),
         };
-        let solved = solve(model, &walk.plan(), &settings).unwrap();
+        let solved = solve(model, &walk.plan(), &settings, Cancel::never()).unwrap();
         let pattern = &solved.pattern;
-        let traj = joint_trajectory(model, pattern, &ComIkSettings::Newton(NewtonConfig::default())).unwrap();
+        let traj =
+            joint_trajectory(model, pattern, &ComIkSettings::Newton(NewtonConfig::default()), Cancel::never()).unwrap();
         let motion = SampledMotion::of(&traj, pattern.timeline.dt);
-        let out = multibody_zmp_trajectory(model, &motion, &pattern.zmp_implied, G).unwrap();
+        let out = multibody_zmp_trajectory(model, &motion, &pattern.zmp_implied, G, Cancel::never()).unwrap();
         let d = out.deviation;
 
         // The split: the point-mass ZMP of the achieved CoM motion.

@@ -96,6 +96,7 @@
 //! Units: metres, seconds, kilograms, newton-seconds; ω and k in 1/s.
 
 use super::polygon::{GEOMETRY_TOLERANCE, closest_point, convex_hull, is_strictly_convex_ccw, margin};
+use crate::api::cancel::{Cancel, Cancelled};
 use crate::gait::pendulum::evaluate;
 use crate::gait::plan::GaitPattern;
 use crate::gait::timeline::MAX_SAMPLES;
@@ -333,6 +334,14 @@ pub enum PushError {
         /// The largest impulse tried.
         impulse: f64,
     },
+    /// The caller's [`Cancel`] was set.
+    Cancelled,
+}
+
+impl From<Cancelled> for PushError {
+    fn from(_: Cancelled) -> Self {
+        Self::Cancelled
+    }
 }
 
 impl fmt::Display for PushError {
@@ -362,6 +371,7 @@ impl fmt::Display for PushError {
                 r.final_error
             ),
             Self::NoFailingPush { impulse } => write!(f, "even an impulse of {impulse} N·s recovers"),
+            Self::Cancelled => Cancelled.fmt(f),
         }
     }
 }
@@ -538,14 +548,16 @@ impl PushPlan {
     }
 
     /// The simulation of the module doc with velocity change `dv` at
-    /// `push_sample`, writing the motion into `trace` if given.
+    /// `push_sample`, writing the motion into `trace` if given; polls
+    /// `cancel` at every sample.
     fn run(
         &self,
         controller: &PushController,
         dv: [f64; 2],
         push_sample: usize,
         mut trace: Option<&mut PushTrace>,
-    ) -> PushReport {
+        cancel: &Cancel,
+    ) -> Result<PushReport, Cancelled> {
         let (w, dt, n) = (self.omega, self.dt, self.samples());
         // Checked: at most MAX_SAMPLES settling samples.
         let total = n + (controller.settle_time / dt).round() as usize;
@@ -560,6 +572,7 @@ impl PushPlan {
         let mut fell = None;
         let mut last = total - 1;
         for k in 0..total {
+            cancel.check()?;
             if k == push_sample {
                 v = [v[0] + dv[0], v[1] + dv[1]];
             }
@@ -624,21 +637,27 @@ impl PushPlan {
             (None, Some(k)) if k + 1 >= total => PushOutcome::NotSettled,
             (None, over) => PushOutcome::Recovered { settled: over.map_or(0, |k| k + 1) },
         };
-        PushReport {
+        Ok(PushReport {
             outcome,
             saturation_time: saturated_samples as f64 * dt,
             first_saturated,
             max_com_deviation: max_dev,
             final_error: error,
             last_sample: last,
-        }
+        })
     }
 }
 
-/// Pushes the plan once (see the module doc). Allocates nothing.
-pub fn simulate_push(plan: &PushPlan, controller: &PushController, push: &Push) -> Result<PushReport, PushError> {
+/// Pushes the plan once (see the module doc), polling `cancel` at every
+/// sample. Allocates nothing.
+pub fn simulate_push(
+    plan: &PushPlan,
+    controller: &PushController,
+    push: &Push,
+    cancel: &Cancel,
+) -> Result<PushReport, PushError> {
     let dv = plan.check_push(controller, push)?;
-    Ok(plan.run(controller, dv, push.sample, None))
+    Ok(plan.run(controller, dv, push.sample, None, cancel)?)
 }
 
 /// [`simulate_push`] also writing the motion into `trace` (cleared first);
@@ -648,25 +667,29 @@ pub fn simulate_push_to(
     controller: &PushController,
     push: &Push,
     trace: &mut PushTrace,
+    cancel: &Cancel,
 ) -> Result<PushReport, PushError> {
     let dv = plan.check_push(controller, push)?;
     trace.com.clear();
     trace.capture_point.clear();
     trace.zmp.clear();
     trace.saturated.clear();
-    Ok(plan.run(controller, dv, push.sample, Some(trace)))
+    Ok(plan.run(controller, dv, push.sample, Some(trace), cancel)?)
 }
 
 /// The largest push at `sample` along `direction` that the plan survives,
-/// by bisection (see the module doc).
+/// by bisection (see the module doc). Every simulation polls `cancel` at
+/// every sample, so a cancel is seen within one sample whichever of the up
+/// to 2 + [`MAX_DOUBLINGS`] + [`MAX_BISECTIONS`] simulations runs.
 pub fn largest_push(
     plan: &PushPlan,
     controller: &PushController,
     sample: usize,
     direction: [f64; 2],
+    cancel: &Cancel,
 ) -> Result<PushLimit, PushError> {
     let push = |impulse| Push { impulse, direction, sample };
-    let nominal = simulate_push(plan, controller, &push(0.0))?;
+    let nominal = simulate_push(plan, controller, &push(0.0), cancel)?;
     if !nominal.recovered() {
         return Err(PushError::NominalNotRecovered(nominal));
     }
@@ -676,7 +699,7 @@ pub fn largest_push(
     let mut evaluations = 1;
     let (mut lo, mut at_lo) = (0.0, nominal);
     let mut hi = controller.mass * plan.omega * diameter;
-    let mut at_hi = simulate_push(plan, controller, &push(hi))?;
+    let mut at_hi = simulate_push(plan, controller, &push(hi), cancel)?;
     evaluations += 1;
     let mut doublings = 0;
     while at_hi.recovered() {
@@ -685,7 +708,7 @@ pub fn largest_push(
         }
         (lo, at_lo) = (hi, at_hi);
         hi *= 2.0;
-        at_hi = simulate_push(plan, controller, &push(hi))?;
+        at_hi = simulate_push(plan, controller, &push(hi), cancel)?;
         evaluations += 1;
         doublings += 1;
     }
@@ -694,7 +717,7 @@ pub fn largest_push(
             break;
         }
         let mid = 0.5 * (lo + hi);
-        let r = simulate_push(plan, controller, &push(mid))?;
+        let r = simulate_push(plan, controller, &push(mid), cancel)?;
         evaluations += 1;
         if r.recovered() {
             (lo, at_lo) = (mid, r);
@@ -741,7 +764,7 @@ mod tests {
             gravity: crate::STANDARD_GRAVITY,
             generator: Generator::ExtendedCapturePoint(EcpParams::default(), None),
         };
-        solve(model, &WalkParameters::straight(4, 0.2, 0.24).plan(), &settings).unwrap()
+        solve(model, &WalkParameters::straight(4, 0.2, 0.24).plan(), &settings, Cancel::never()).unwrap()
     }
 
     /// Standing still (30 kg, CoM 0.8 m, ω = √(9.80665/0.8) = 3.5012 s⁻¹,
@@ -757,10 +780,10 @@ mod tests {
         let plan = standing(0.1, 4.0, 0.005, omega);
         let ctrl = PushController::new(omega, 30.0);
         let expected = 30.0 * omega * 0.1;
-        let limit = largest_push(&plan, &ctrl, 100, [1.0, 0.0]).unwrap();
+        let limit = largest_push(&plan, &ctrl, 100, [1.0, 0.0], Cancel::never()).unwrap();
         assert!(((limit.impulse - expected) / expected).abs() < 2e-3, "{} vs {expected}", limit.impulse);
         assert!(limit.failing > limit.impulse && limit.failing - limit.impulse <= 1e-3 * limit.failing);
-        let diagonal = largest_push(&plan, &ctrl, 100, [1.0, 1.0]).unwrap();
+        let diagonal = largest_push(&plan, &ctrl, 100, [1.0, 1.0], Cancel::never()).unwrap();
         let expected = expected * 2f64.sqrt();
         assert!(((diagonal.impulse - expected) / expected).abs() < 2e-3, "{} vs {expected}", diagonal.impulse);
     }
@@ -776,15 +799,27 @@ mod tests {
         let ctrl = PushController::new(omega, 30.0);
         let j = 0.5 * 30.0 * omega * 0.1;
         let mut trace = PushTrace::default();
-        let r = simulate_push_to(&plan, &ctrl, &Push { impulse: j, direction: [1.0, 0.0], sample: 100 }, &mut trace)
-            .unwrap();
+        let r = simulate_push_to(
+            &plan,
+            &ctrl,
+            &Push { impulse: j, direction: [1.0, 0.0], sample: 100 },
+            &mut trace,
+            Cancel::never(),
+        )
+        .unwrap();
         assert!(r.recovered() && r.final_error < 1e-6, "{r:?}");
         assert_eq!(r.first_saturated, Some(100));
         assert!(r.saturation_time > 0.0 && r.saturation_time < 1.0);
         assert!((trace.capture_point[100][0] - 0.05).abs() < 1e-12);
         assert!((trace.zmp[100][0] - 0.1).abs() < 1e-15 && trace.saturated[100]);
         assert_eq!(trace.com.len(), plan.samples() + 400, "2 s of settling at 5 ms");
-        let over = simulate_push(&plan, &ctrl, &Push { impulse: 2.1 * j, direction: [1.0, 0.0], sample: 100 }).unwrap();
+        let over = simulate_push(
+            &plan,
+            &ctrl,
+            &Push { impulse: 2.1 * j, direction: [1.0, 0.0], sample: 100 },
+            Cancel::never(),
+        )
+        .unwrap();
         assert!(matches!(over.outcome, PushOutcome::Fell { .. }), "{over:?}");
     }
 
@@ -801,16 +836,23 @@ mod tests {
         let mass = crate::model::presets::preset("forrest").unwrap().total_mass();
         let ctrl = PushController::new(solved.omega, mass);
         let k = solved.pattern.timeline.phases[3].start + 80;
-        let none = simulate_push(&plan, &ctrl, &Push { impulse: 0.0, direction: [1.0, 0.0], sample: k }).unwrap();
+        let none =
+            simulate_push(&plan, &ctrl, &Push { impulse: 0.0, direction: [1.0, 0.0], sample: k }, Cancel::never())
+                .unwrap();
         assert!(none.recovered() && none.final_error < 1e-9 && none.max_com_deviation.0 < 1e-9, "{none:?}");
         assert_eq!(none.saturation_time, 0.0);
-        let huge = simulate_push(&plan, &ctrl, &Push { impulse: 1e4, direction: [1.0, 0.0], sample: k }).unwrap();
+        let huge =
+            simulate_push(&plan, &ctrl, &Push { impulse: 1e4, direction: [1.0, 0.0], sample: k }, Cancel::never())
+                .unwrap();
         assert_eq!(huge.outcome, PushOutcome::Fell { sample: k });
-        let limit = largest_push(&plan, &ctrl, k, [1.0, 0.0]).unwrap();
+        let limit = largest_push(&plan, &ctrl, k, [1.0, 0.0], Cancel::never()).unwrap();
         assert!(limit.impulse > 0.0 && limit.failing < 1e4);
         assert!(limit.at_limit.recovered() && !limit.beyond.recovered());
         assert!(limit.failing - limit.impulse <= 1e-3 * limit.failing);
-        let at = |j| simulate_push(&plan, &ctrl, &Push { impulse: j, direction: [1.0, 0.0], sample: k }).unwrap();
+        let at = |j| {
+            simulate_push(&plan, &ctrl, &Push { impulse: j, direction: [1.0, 0.0], sample: k }, Cancel::never())
+                .unwrap()
+        };
         assert!(at(0.5 * limit.impulse).recovered());
         assert!(!at(1.01 * limit.failing).recovered());
         assert!(limit.at_limit.saturation_time > 0.0);
@@ -824,7 +866,7 @@ mod tests {
     }
 
     fn at_sample(plan: &PushPlan, ctrl: &PushController, sample: usize, impulse: f64) -> PushReport {
-        simulate_push(plan, ctrl, &Push { impulse, direction: [1.0, 0.0], sample }).unwrap()
+        simulate_push(plan, ctrl, &Push { impulse, direction: [1.0, 0.0], sample }, Cancel::never()).unwrap()
     }
 
     #[test]
@@ -833,7 +875,7 @@ mod tests {
         let plan = standing(0.1, 1.0, 0.005, omega);
         let ctrl = PushController::new(omega, 30.0);
         let push = Push { impulse: 1.0, direction: [1.0, 0.0], sample: 10 };
-        let err = |c: &PushController, p: &Push| simulate_push(&plan, c, p).unwrap_err();
+        let err = |c: &PushController, p: &Push| simulate_push(&plan, c, p, Cancel::never()).unwrap_err();
         assert_eq!(err(&ctrl, &Push { sample: 200, ..push }), PushError::PushSample { sample: 200, samples: 200 });
         assert_eq!(err(&ctrl, &Push { direction: [0.0, 0.0], ..push }), PushError::Direction);
         assert!(matches!(

@@ -10,6 +10,7 @@
 //! Time outside is the number of samples with a negative margin times dt.
 
 use super::polygon::margin;
+use crate::api::cancel::{Cancel, Cancelled};
 use nalgebra::Point2;
 
 /// The check of a series against its polygons.
@@ -30,12 +31,14 @@ pub struct SeriesCheck {
 /// Checks `points[k]` against `polygons[polygon_of_sample[k]]`. Lengths
 /// must agree and the indices be valid (the API checks both); an empty
 /// polygon gives −∞ (never inside). An empty series gives an empty check.
+/// Polls `cancel` at every sample.
 pub fn check_series(
     points: &[Point2<f64>],
     polygon_of_sample: &[usize],
     polygons: &[Vec<Point2<f64>>],
     required_margin: Option<f64>,
-) -> SeriesCheck {
+    cancel: &Cancel,
+) -> Result<SeriesCheck, Cancelled> {
     let n = points.len();
     let mut check = SeriesCheck {
         margins: Vec::with_capacity(n),
@@ -45,6 +48,7 @@ pub fn check_series(
         passes: None,
     };
     for (p, &i) in points.iter().zip(polygon_of_sample) {
+        cancel.check()?;
         let (d, edge) = margin(p, &polygons[i]).map_or((f64::NEG_INFINITY, 0), |m| (m.distance, m.edge));
         check.margins.push(d);
         check.edges.push(edge);
@@ -58,7 +62,7 @@ pub fn check_series(
         check.worst = (check.margins[k], k, check.edges[k]);
     }
     check.passes = required_margin.map(|r| check.margins.iter().all(|&d| d >= r));
-    check
+    Ok(check)
 }
 
 #[cfg(test)]
@@ -75,7 +79,7 @@ mod tests {
     fn a_series_walking_out_of_a_sole() {
         let sole = vec![p(0.0, 0.0), p(0.2, 0.0), p(0.2, 0.1), p(0.0, 0.1)];
         let points: Vec<_> = [0.1, 0.17, 0.2, 0.23, 0.26].iter().map(|&x| p(x, 0.05)).collect();
-        let c = check_series(&points, &[0; 5], &[sole], Some(0.02));
+        let c = check_series(&points, &[0; 5], &[sole], Some(0.02), Cancel::never()).unwrap();
         let expected = [0.05, 0.03, 0.0, -0.03, -0.06];
         for (m, e) in c.margins.iter().zip(expected) {
             assert!((m - e).abs() < 1e-15, "{m} vs {e}");
@@ -88,7 +92,9 @@ mod tests {
             &[0, 0],
             &[vec![p(0.0, 0.0), p(0.2, 0.0), p(0.2, 0.1), p(0.0, 0.1)]],
             Some(0.02),
-        );
+            Cancel::never(),
+        )
+        .unwrap();
         assert_eq!(inside.passes, Some(true));
     }
 
@@ -96,7 +102,14 @@ mod tests {
     fn per_sample_polygons_and_degenerate_ones() {
         let a = vec![p(0.0, 0.0), p(1.0, 0.0), p(1.0, 1.0), p(0.0, 1.0)];
         let segment = vec![p(0.0, 0.0), p(1.0, 0.0)];
-        let c = check_series(&[p(0.5, 0.5), p(0.5, 0.0), p(0.5, 0.5)], &[0, 1, 2], &[a, segment, vec![]], None);
+        let c = check_series(
+            &[p(0.5, 0.5), p(0.5, 0.0), p(0.5, 0.5)],
+            &[0, 1, 2],
+            &[a, segment, vec![]],
+            None,
+            Cancel::never(),
+        )
+        .unwrap();
         assert_eq!(c.margins[0], 0.5);
         assert_eq!(c.margins[1], 0.0);
         assert_eq!(c.margins[2], f64::NEG_INFINITY);
