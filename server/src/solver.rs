@@ -1,57 +1,80 @@
 //! Running CPU-bound core calls off the async reactor, behind a limit on
 //! concurrent solves and a time limit.
+//!
+//! Every request gets a [`Cancel`] token, registered here while the request
+//! waits for a slot and while it solves. When its deadline passes the token
+//! is set; core's long loops poll it and return within about 50 ms, and only
+//! then does the request answer 503 `solve_timeout`: the slot is free when
+//! the answer goes out, so `Retry-After: 1` is honest. [`Solver::cancel_all`]
+//! sets every registered token (the server's shutdown, after its grace
+//! period), and a request whose client goes away cancels its own.
 
 use crate::{problem_response, reply_response};
 use axum::http::{HeaderValue, header};
 use axum::response::Response;
 use gaitlab_core::api::{Cancel, Clock, Ctx, Problem, ProblemKind, Reply};
-use std::sync::Arc;
+use std::collections::HashMap;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Duration;
 use tokio::sync::Semaphore;
-use tokio::time::{Instant, timeout_at};
+use tokio::time::{Instant, timeout, timeout_at};
+
+/// How long a cancelled solve may take to return before the request stops
+/// waiting for it: far beyond the ~50 ms every solve the caps allow needs
+/// (`core::api::limits`), so only a bug in core can exhaust it.
+const CANCEL_GRACE: Duration = Duration::from_secs(2);
 
 /// A bounded pool of solve slots.
 #[derive(Clone)]
 pub struct Solver {
     permits: Arc<Semaphore>,
     timeout: Duration,
+    live: Arc<Live>,
 }
 
-impl Solver {
-    /// A pool of `slots` concurrent solves, each allowed `timeout` from
-    /// arrival (queueing included).
-    pub fn new(slots: usize, timeout: Duration) -> Solver {
-        Solver { permits: Arc::new(Semaphore::new(slots.max(1))), timeout }
-    }
+/// The tokens of every request waiting for a slot or solving.
+#[derive(Default)]
+struct Live {
+    next: AtomicU64,
+    tokens: Mutex<HashMap<u64, Cancel>>,
+    shutting_down: AtomicBool,
+}
 
-    /// Runs `solve` on a blocking thread once a slot is free. A request
-    /// that cannot get a slot in time gets 503 `overloaded`; one whose solve
-    /// runs past the deadline gets 503 `solve_timeout` (the solve finishes
-    /// in the background, still holding its slot, so a flood of slow
-    /// requests cannot pile up threads).
-    pub async fn run(&self, solve: impl FnOnce(&Ctx) -> Reply + Send + 'static) -> Response {
-        let deadline = Instant::now() + self.timeout;
-        let secs = self.timeout.as_secs_f64();
-        let Ok(Ok(permit)) = timeout_at(deadline, self.permits.clone().acquire_owned()).await else {
-            return retry_later(Problem::new(
-                ProblemKind::Overloaded,
-                format!("every solver slot stayed busy for {secs} s"),
-            ));
-        };
-        let task = tokio::task::spawn_blocking(move || {
-            let _slot = permit;
-            let clock = WallClock(std::time::Instant::now());
-            solve(&Ctx::new(&clock, Cancel::never()))
-        });
-        match timeout_at(deadline, task).await {
-            Ok(Ok(reply)) => reply_response(reply),
-            Ok(Err(_)) => {
-                problem_response(Problem::new(ProblemKind::Internal, "the solver hit a bug; please report it"))
-            }
-            Err(_) => retry_later(Problem::new(
-                ProblemKind::SolveTimeout,
-                format!("the solve did not finish within the server's limit of {secs} s; make the request smaller"),
-            )),
+impl Live {
+    fn register(self: &Arc<Live>) -> Registration {
+        let id = self.next.fetch_add(1, Ordering::Relaxed);
+        let cancel = Cancel::new();
+        if self.shutting_down.load(Ordering::Relaxed) {
+            cancel.cancel();
+        }
+        self.tokens.lock().unwrap_or_else(PoisonError::into_inner).insert(id, cancel.clone());
+        Registration { live: self.clone(), id, cancel }
+    }
+}
+
+/// A registered token; unregistered when dropped (when the request is done
+/// with it: its solve has returned, or it never got a slot).
+struct Registration {
+    live: Arc<Live>,
+    id: u64,
+    cancel: Cancel,
+}
+
+impl Drop for Registration {
+    fn drop(&mut self) {
+        self.live.tokens.lock().unwrap_or_else(PoisonError::into_inner).remove(&self.id);
+    }
+}
+
+/// Cancels its token if dropped armed: the request future was dropped (the
+/// client went away) while its solve still ran.
+struct CancelOnDrop(Option<Cancel>);
+
+impl Drop for CancelOnDrop {
+    fn drop(&mut self) {
+        if let Some(c) = self.0.take() {
+            c.cancel();
         }
     }
 }
@@ -65,8 +88,170 @@ impl Clock for WallClock {
     }
 }
 
+impl Solver {
+    /// A pool of `slots` concurrent solves, each allowed `timeout` from
+    /// arrival (queueing included).
+    pub fn new(slots: usize, timeout: Duration) -> Solver {
+        Solver { permits: Arc::new(Semaphore::new(slots.max(1))), timeout, live: Arc::default() }
+    }
+
+    /// Runs `solve` on a blocking thread once a slot is free, with a
+    /// [`Ctx`] of a wall clock and the request's token. A request that
+    /// cannot get a slot in time gets 503 `overloaded`; one whose solve runs
+    /// past the deadline has its token set, and gets 503 `solve_timeout`
+    /// once the solve has returned (within about 50 ms) and freed its slot.
+    pub async fn run(&self, solve: impl FnOnce(&Ctx) -> Reply + Send + 'static) -> Response {
+        let deadline = Instant::now() + self.timeout;
+        let secs = self.timeout.as_secs_f64();
+        let registration = self.live.register();
+        let Ok(Ok(permit)) = timeout_at(deadline, self.permits.clone().acquire_owned()).await else {
+            return retry_later(Problem::new(
+                ProblemKind::Overloaded,
+                format!("every solver slot stayed busy for {secs} s"),
+            ));
+        };
+        let cancel = registration.cancel.clone();
+        if cancel.is_cancelled() {
+            return retry_later(self.stopped(secs));
+        }
+        let mut guard = CancelOnDrop(Some(cancel.clone()));
+        let mut task = tokio::task::spawn_blocking(move || {
+            let _slot = permit;
+            let registration = registration;
+            let clock = WallClock(std::time::Instant::now());
+            solve(&Ctx::new(&clock, &registration.cancel))
+        });
+        let response = match timeout_at(deadline, &mut task).await {
+            Ok(Ok(reply)) if is_cancelled(&reply) => retry_later(self.stopped(secs)),
+            Ok(Ok(reply)) => reply_response(reply),
+            Ok(Err(_)) => bug(),
+            Err(_) => {
+                let late = Instant::now();
+                cancel.cancel();
+                match timeout(CANCEL_GRACE, &mut task).await {
+                    Ok(result) => {
+                        tracing::debug!(
+                            "solve stopped {:.1} ms after its deadline",
+                            late.elapsed().as_secs_f64() * 1e3
+                        );
+                        match result {
+                            // Finished before it saw the token: the answer stands.
+                            Ok(reply) if !is_cancelled(&reply) => reply_response(reply),
+                            Ok(_) => retry_later(self.timed_out(secs)),
+                            Err(_) => bug(),
+                        }
+                    }
+                    Err(_) => {
+                        tracing::warn!(
+                            "a cancelled solve did not return within {} s; it keeps its slot until it does",
+                            CANCEL_GRACE.as_secs_f64()
+                        );
+                        retry_later(self.timed_out(secs))
+                    }
+                }
+            }
+        };
+        guard.0 = None;
+        response
+    }
+
+    /// Sets the token of every request waiting for a slot or solving (and
+    /// of every later one): each stops at its next poll and answers 503.
+    /// For the server's shutdown, after its grace period.
+    // Not called yet: the shutdown that calls it is being rewritten in
+    // lib.rs and main.rs (which build the router and its `Solver`).
+    #[allow(dead_code)]
+    pub fn cancel_all(&self) {
+        self.live.shutting_down.store(true, Ordering::Relaxed);
+        for cancel in self.live.tokens.lock().unwrap_or_else(PoisonError::into_inner).values() {
+            cancel.cancel();
+        }
+    }
+
+    /// Tokens registered now (requests queued or solving).
+    #[cfg(test)]
+    fn live(&self) -> usize {
+        self.live.tokens.lock().unwrap_or_else(PoisonError::into_inner).len()
+    }
+
+    fn timed_out(&self, secs: f64) -> Problem {
+        Problem::new(
+            ProblemKind::SolveTimeout,
+            format!("the solve did not finish within the server's limit of {secs} s; make the request smaller"),
+        )
+    }
+
+    /// The problem for a solve stopped before its deadline: the shutdown.
+    fn stopped(&self, secs: f64) -> Problem {
+        if self.live.shutting_down.load(Ordering::Relaxed) {
+            Problem::new(ProblemKind::SolveTimeout, "the server is shutting down; the solve was stopped")
+        } else {
+            self.timed_out(secs)
+        }
+    }
+}
+
+/// Whether core stopped the solve on its token (503 `solve_timeout`).
+fn is_cancelled(reply: &Reply) -> bool {
+    reply.status == 503 && reply.body.contains("\"code\":\"solve_timeout\"")
+}
+
+fn bug() -> Response {
+    problem_response(Problem::new(ProblemKind::Internal, "the solver hit a bug; please report it"))
+}
+
 fn retry_later(problem: Problem) -> Response {
     let mut r = problem_response(problem);
     r.headers_mut().insert(header::RETRY_AFTER, HeaderValue::from_static("1"));
     r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use gaitlab_core::api::reply;
+
+    /// A solve that spins until its token is set, as core's loops do.
+    fn spin(ctx: &Ctx) -> Reply {
+        while !ctx.cancel.is_cancelled() {
+            std::thread::sleep(Duration::from_millis(1));
+        }
+        reply::<()>(Err(gaitlab_core::api::cancel::cancelled()))
+    }
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn the_deadline_cancels_the_solve_and_frees_its_slot_before_answering() {
+        let solver = Solver::new(1, Duration::from_millis(100));
+        let started = Instant::now();
+        let r = solver.run(spin).await;
+        let took = started.elapsed();
+        assert_eq!(r.status(), 503);
+        assert_eq!(r.headers().get(header::RETRY_AFTER).map(|v| v.as_bytes()), Some(&b"1"[..]));
+        assert!(took >= Duration::from_millis(100) && took < Duration::from_secs(1), "{took:?}");
+        // The slot and the registration are free as the 503 leaves.
+        assert_eq!(solver.permits.available_permits(), 1);
+        assert_eq!(solver.live(), 0);
+        let ok = solver.run(|_| reply(Ok(1))).await;
+        assert_eq!(ok.status(), 200);
+    }
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn cancel_all_stops_running_and_queued_solves() {
+        let solver = Solver::new(1, Duration::from_secs(60));
+        let (a, b) = (solver.clone(), solver.clone());
+        let running = tokio::spawn(async move { a.run(spin).await });
+        let queued = tokio::spawn(async move { b.run(spin).await });
+        while solver.live() < 2 {
+            tokio::time::sleep(Duration::from_millis(1)).await;
+        }
+        let started = Instant::now();
+        solver.cancel_all();
+        for r in [running.await.expect("joins"), queued.await.expect("joins")] {
+            assert_eq!(r.status(), 503);
+        }
+        assert!(started.elapsed() < Duration::from_secs(1), "{:?}", started.elapsed());
+        assert_eq!((solver.live(), solver.permits.available_permits()), (0, 1));
+        // Later requests are stopped too.
+        assert_eq!(solver.run(spin).await.status(), 503);
+    }
 }
