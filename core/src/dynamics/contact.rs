@@ -1071,4 +1071,24 @@ mod tests {
             }
         }
     }
+
+    /// The double-support QP's only poll is Clarabel's callback: a set
+    /// token stops it there ([`ContactError::Cancelled`]); a fresh one
+    /// changes nothing. Single support does no iterations and ignores it.
+    #[test]
+    fn a_set_token_stops_the_double_support_qp() {
+        let params = ContactParams::default();
+        let (data, model) = standing(0.3);
+        let feet = both(model, &data);
+        let w = weight();
+        let required = wrench_with_zmp([0.03, 0.05], Vector3::new(0.1 * w, -0.05 * w, 1.05 * w), 2.0);
+        let cancelled = Cancel::new();
+        cancelled.cancel();
+        assert_eq!(distribute(&required, &feet, &params, &cancelled), Err(ContactError::Cancelled));
+        assert_eq!(
+            distribute(&required, &feet, &params, &Cancel::new()),
+            distribute(&required, &feet, &params, Cancel::never())
+        );
+        assert!(distribute(&required, &feet[..1], &params, &cancelled).is_ok());
+    }
 }

@@ -596,12 +596,7 @@ pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
         tol_gap_rel: params.tolerance,
         ..DefaultSettings::default()
     };
-    let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &con.b, &cones, settings)
-        .map_err(|e| ZmpQpError::Setup(e.to_string()))?;
-    cancel.check()?;
-    let token = cancel.clone();
-    solver.set_termination_callback(move |_| token.is_cancelled());
-    solver.solve();
+    let solver = run_clarabel(&p_mat, &q, &a_mat, &con.b, &cones, settings, cancel)?;
     let sol = &solver.solution;
     let report = SolverReport::of(sol);
     match sol.status {
@@ -634,6 +629,24 @@ pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
         return Err(ZmpQpError::NumericalTrouble(report));
     }
     Ok(ZmpQpSolution { trajectory, report })
+}
+
+/// Sets up and runs Clarabel with `cancel` polled once per iteration
+/// (its termination callback: status `CallbackTerminated`).
+fn run_clarabel(
+    p: &CscMatrix<f64>,
+    q: &[f64],
+    a: &CscMatrix<f64>,
+    b: &[f64],
+    cones: &[SupportedConeT<f64>],
+    settings: DefaultSettings<f64>,
+    cancel: &Cancel,
+) -> Result<DefaultSolver<f64>, ZmpQpError> {
+    let mut solver = DefaultSolver::new(p, q, a, b, cones, settings).map_err(|e| ZmpQpError::Setup(e.to_string()))?;
+    let token = cancel.clone();
+    solver.set_termination_callback(move |_| token.is_cancelled());
+    solver.solve();
+    Ok(solver)
 }
 
 #[cfg(test)]
@@ -842,5 +855,32 @@ mod tests {
             zmp_qp(&c, &bad, &w.zmp_ref, &support, &rest, Cancel::never()),
             Err(ZmpQpError::Parameter { name: "jerk_weight", .. })
         ));
+    }
+
+    /// Clarabel stops at its first iteration on a set token (the callback,
+    /// not a check around it), and the generator reports it as
+    /// [`ZmpQpError::Cancelled`]; with a fresh token the same walk solves
+    /// to the same trajectory as with none.
+    #[test]
+    fn a_set_token_stops_the_solver_through_its_callback() {
+        let w = walk(3, 0.005);
+        let cancelled = Cancel::new();
+        cancelled.cancel();
+        // min x² s.t. x ≥ 1: one variable, one inequality.
+        let p = CscMatrix::new_from_triplets(1, 1, vec![0], vec![0], vec![2.0]);
+        let a = CscMatrix::new_from_triplets(1, 1, vec![0], vec![0], vec![-1.0]);
+        let cones = [SupportedConeT::NonnegativeConeT(1)];
+        let settings = || DefaultSettings { verbose: false, ..DefaultSettings::default() };
+        let stopped = run_clarabel(&p, &[0.0], &a, &[-1.0], &cones, settings(), &cancelled).unwrap();
+        assert_eq!(stopped.solution.status, SolverStatus::CallbackTerminated);
+        let solved = run_clarabel(&p, &[0.0], &a, &[-1.0], &cones, settings(), &Cancel::new()).unwrap();
+        assert_eq!(solved.solution.status, SolverStatus::Solved);
+        assert!((solved.solution.x[0] - 1.0).abs() < 1e-7);
+        let support = SupportSchedule { polygons: &w.polygons, polygon_of_sample: &w.support };
+        let run = |cancel: &Cancel| {
+            zmp_qp(&cart(), &ZmpQpParams::default(), &w.zmp_ref, &support, &CartState::at_rest(w.zmp_ref[0]), cancel)
+        };
+        assert_eq!(run(&cancelled), Err(ZmpQpError::Cancelled));
+        assert_eq!(run(&Cancel::new()), run(Cancel::never()));
     }
 }

@@ -1027,4 +1027,28 @@ mod tests {
             p = newton.base_position;
         }
     }
+
+    /// Both methods poll their token inside the iteration loop: a set token
+    /// stops a solve that has iterations to do with `Cancelled`, one that
+    /// is already converged still returns its solution, and a fresh token
+    /// gives the same solution as none.
+    #[test]
+    fn a_set_token_stops_both_methods_inside_their_loops() {
+        let stance = &STANCES[0];
+        let m = preset(stance.id).unwrap();
+        let mut ik = ComIk::new(m).unwrap();
+        let mut q = vec![0.0; m.nq()];
+        let t = target(stance, sway(stance, 3, SAMPLES), 0.0);
+        let set = Cancel::new();
+        set.cancel();
+        let cfg = CcgdConfig::default();
+        assert_eq!(ik.ccgd(m, &t, &cfg, &stance.start, &mut q, &set), Err(ComIkError::Cancelled));
+        assert_eq!(ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q, &set), Err(ComIkError::Cancelled));
+        let solved = ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q, Cancel::never()).unwrap();
+        let q_solved = q.clone();
+        let again = ik.newton(m, &t, &NewtonConfig::default(), &solved.base_position, &mut q, &set).unwrap();
+        assert_eq!(again.iterations, 0);
+        let fresh = ik.newton(m, &t, &NewtonConfig::default(), &stance.start, &mut q, &Cancel::new()).unwrap();
+        assert_eq!((fresh, &q), (solved, &q_solved));
+    }
 }

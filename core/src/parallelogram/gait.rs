@@ -329,6 +329,7 @@ pub fn gait(model: &ParallelogramModel, params: &GaitParams, cancel: &Cancel) ->
     }
     differentiate(&mut samples, params.dt);
     for s in &mut samples {
+        cancel.check()?;
         s.loads = loads(model, &s.configuration.coordinates, &s.rates, &s.accelerations, params.slope, s.contact);
     }
     Ok(summarise(samples))
