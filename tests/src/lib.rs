@@ -157,6 +157,20 @@ impl TestServer {
 
     /// Sends a raw request; returns status, content type and body text.
     pub fn send(&self, method: &str, path: &str, content_type: Option<&str>, body: Vec<u8>) -> (u16, String, String) {
+        let (status, headers, text) = self.send_with_headers(method, path, content_type, body);
+        let ct = headers.iter().find(|(k, _)| k == "content-type").map(|(_, v)| v.clone()).unwrap_or_default();
+        (status, ct, text)
+    }
+
+    /// Sends a raw request; returns status, every response header (names
+    /// lower-case) and body text.
+    pub fn send_with_headers(
+        &self,
+        method: &str,
+        path: &str,
+        content_type: Option<&str>,
+        body: Vec<u8>,
+    ) -> (u16, Vec<(String, String)>, String) {
         let url = format!("{}{path}", self.base);
         self.runtime.block_on(async {
             let method = reqwest::Method::from_bytes(method.as_bytes()).expect("method");
@@ -166,8 +180,12 @@ impl TestServer {
             }
             let resp = req.send().await.expect("the server answers");
             let status = resp.status().as_u16();
-            let ct = resp.headers().get("content-type").and_then(|v| v.to_str().ok()).unwrap_or_default().to_string();
-            (status, ct, resp.text().await.expect("a body"))
+            let headers = resp
+                .headers()
+                .iter()
+                .map(|(k, v)| (k.as_str().to_string(), v.to_str().unwrap_or_default().to_string()))
+                .collect();
+            (status, headers, resp.text().await.expect("a body"))
         })
     }
 

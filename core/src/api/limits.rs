@@ -222,4 +222,61 @@ mod tests {
         assert!(p.detail.contains("2500001 numbers") && p.detail.contains("cap of 2500000"), "{}", p.detail);
         assert_eq!(output_values(usize::MAX, 2, 1), usize::MAX);
     }
+
+    /// The reply budget of the operations whose input is data, checked
+    /// before any work (these requests are too large for the server's
+    /// default body cap; they reach core through the WASM bundle or a
+    /// server with a larger one).
+    #[test]
+    fn data_heavy_requests_over_the_reply_budget_point_at_their_data() {
+        use crate::api::{self, Ctx};
+        use serde_json::{from_value, json};
+        let pointer = |r: Result<(), Problem>| {
+            let p = r.unwrap_err();
+            assert!(p.detail.contains("over the cap of 2500000 numbers"), "{}", p.detail);
+            p.errors[0].pointer.clone()
+        };
+        let ctx = Ctx::detached();
+        // 900,000 points × (margin, edge, polygon) = 2.7 M.
+        let mut z: api::ZmpCheckRequest =
+            from_value(json!({"points": {"points_m": [[0.0, 0.0]], "polygons_m": [[[0, 0], [1, 0], [0, 1]]]}}))
+                .unwrap();
+        let points = z.points.as_mut().unwrap();
+        points.points_m = vec![[0.1, 0.1]; 900_000];
+        assert_eq!(pointer(api::zmp_check(z.clone(), &ctx).map(drop)), "/points/points_m");
+        // 5,000 polygons of 256 vertices: 2.56 M numbers echoed back.
+        let points = z.points.as_mut().unwrap();
+        points.points_m.truncate(1);
+        points.polygons_m = vec![(0..256).map(|i| [f64::from(i), f64::from(i * i)]).collect(); 5_000];
+        assert_eq!(pointer(api::zmp_check(z, &ctx).map(drop)), "/points/polygons_m");
+        // 160,000 readings × 16 numbers with μ; without μ (12) they fit.
+        let mut f: api::FtZmpRequest = from_value(json!({"setup": {"mu": 0.8}, "readings": [{}]})).unwrap();
+        f.readings = vec![f.readings[0]; 160_000];
+        assert_eq!(pointer(api::ft_zmp(f.clone(), &ctx).map(drop)), "/readings");
+        f.setup.as_mut().unwrap().mu = None;
+        f.readings.truncate(4);
+        assert!(api::ft_zmp(f, &ctx).is_ok());
+        let mut csv = String::from("left_fx_n,left_fy_n,left_fz_n,left_mx_nm,left_my_nm,left_mz_nm\n");
+        csv.push_str(&"0,0,100,0,0,0\n".repeat(160_000));
+        let query = api::FtCsvQuery { mu: Some(0.8), ..Default::default() };
+        assert_eq!(pointer(api::ft_zmp_csv(&csv, &query, &ctx).map(drop)), "");
+        // A 100,000-sample trajectory: FORREST's 12 efforts + 25 numbers each.
+        let tr = |n: usize| {
+            json!({"robot": {"preset": "forrest"}, "dt_s": 0.001, "joints": [], "q": vec![Vec::<f64>::new(); n],
+                   "base_m": vec![[0.0, 0.0, 0.8]; n]})
+        };
+        let d: api::InverseDynamicsRequest = from_value(json!({"trajectory": tr(100_000)})).unwrap();
+        assert_eq!(pointer(api::inverse_dynamics(d, &ctx).map(drop)), "/trajectory/q");
+        // Given loads of 10 joints × 100,000 samples: (3 + 4 × 10) each.
+        let names: Vec<String> = (0..10).map(|j| format!("j{j}")).collect();
+        let l: api::SizingRequest = from_value(
+            json!({"loads": {"dt_s": 0.001, "joints": names, "effort": [vec![0.0; 10]]}, "recommend": false}),
+        )
+        .unwrap();
+        let mut l = l;
+        l.loads.as_mut().unwrap().effort = vec![vec![0.0; 10]; 100_000];
+        assert_eq!(pointer(api::size_actuators(l.clone(), &ctx).map(drop)), "/loads/effort");
+        l.series = Some(false);
+        assert!(api::size_actuators(l, &ctx).is_ok(), "without its series the reply fits");
+    }
 }
