@@ -8,6 +8,7 @@
 //! the same RFC 9457 problems the core returns, so no plain-text error of
 //! axum ever reaches a client.
 
+mod budget;
 mod extract;
 mod guard;
 mod routes;
@@ -55,6 +56,9 @@ pub struct Config {
     pub write_timeout: Duration,
     /// Most open connections; more are answered 503 and closed.
     pub max_connections: usize,
+    /// Memory for reply bodies in flight \[bytes\]: a finished solve's
+    /// reply waits in its slot for room (503 at its deadline).
+    pub reply_budget_bytes: usize,
     /// How long in-flight requests may go on after SIGTERM or Ctrl-C
     /// before their solves are cancelled and the server exits.
     pub shutdown_grace: Duration,
@@ -71,6 +75,7 @@ impl Default for Config {
             body_timeout: Duration::from_secs(10),
             write_timeout: Duration::from_secs(10),
             max_connections: 512,
+            reply_budget_bytes: 512 * 1024 * 1024,
             shutdown_grace: Duration::from_secs(10),
         }
     }
@@ -84,7 +89,7 @@ pub fn app(config: &Config) -> Router {
 
 /// [`app`] and the solver pool its routes share (for cancelling at shutdown).
 pub(crate) fn app_with_solver(config: &Config) -> (Router, Solver) {
-    let solver = Solver::new(config.max_concurrent_solves, config.solve_timeout);
+    let solver = Solver::new(config.max_concurrent_solves, config.solve_timeout, config.reply_budget_bytes);
     let (api, spec) = routes::router(solver.clone()).split_for_parts();
     let spec = spec::finish(spec, config);
     // The Swagger UI must not send the spec to an online validator.

@@ -40,6 +40,9 @@ struct Cli {
     /// Most open connections (keep it below the process's file-descriptor limit); more get 503.
     #[arg(long, env = "GAITLAB_MAX_CONNECTIONS", default_value_t = 512)]
     max_connections: usize,
+    /// Memory for reply bodies in flight, in MiB; a reply waits for room (503 at its deadline).
+    #[arg(long, env = "GAITLAB_REPLY_BUDGET_MB", default_value_t = 512)]
+    reply_budget_mb: usize,
     /// After SIGTERM or Ctrl-C, how long in-flight requests may finish before their solves are cancelled, in milliseconds.
     #[arg(long, env = "GAITLAB_SHUTDOWN_GRACE_MS", default_value_t = 10_000)]
     shutdown_grace_ms: u64,
@@ -74,6 +77,7 @@ async fn main() -> std::io::Result<()> {
         body_timeout: Duration::from_millis(cli.body_timeout_ms),
         write_timeout: Duration::from_millis(cli.write_timeout_ms),
         max_connections: cli.max_connections,
+        reply_budget_bytes: cli.reply_budget_mb.saturating_mul(1 << 20),
         shutdown_grace: Duration::from_millis(cli.shutdown_grace_ms),
     };
     if let Some(dir) = &config.web_dir

@@ -2,7 +2,7 @@
 
 use crate::extract::JsonBody;
 use crate::extract::RawBody;
-use crate::solver::Solver;
+use crate::solver::{Lane, Solver};
 use crate::{problem_response, reply_response};
 use axum::extract::rejection::PathRejection;
 use axum::extract::{Path, RawQuery, State};
@@ -79,7 +79,7 @@ async fn get_robot(id: Result<Path<String>, PathRejection>) -> Response {
     responses((status = 200, description = "The imported model and what was assumed", body = api::UrdfImportResponse))
 )]
 async fn import_urdf(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::import_urdf)).await
+    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::import_urdf)).await
 }
 
 /// Frames, centre of mass, CoM Jacobian, feet and support polygon of one
@@ -92,7 +92,7 @@ async fn import_urdf(State(solver): State<Solver>, JsonBody(body): JsonBody) -> 
     responses((status = 200, description = "The configuration evaluated", body = api::ForwardKinematicsResponse))
 )]
 async fn forward_kinematics(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::forward_kinematics)).await
+    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::forward_kinematics)).await
 }
 
 /// Joint angles that put the CoM on each target with both soles on their
@@ -105,7 +105,7 @@ async fn forward_kinematics(State(solver): State<Solver>, JsonBody(body): JsonBo
     responses((status = 200, description = "Joint angles per target", body = api::ComIkResponse))
 )]
 async fn com_ik(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::com_ik)).await
+    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::com_ik)).await
 }
 
 /// Is a ZMP, CoP or capture-point series inside its support polygons, and
@@ -119,7 +119,7 @@ async fn com_ik(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Respo
     responses((status = 200, description = "Margins, the worst instant and edge, time outside, verdict", body = api::ZmpCheckResponse))
 )]
 async fn zmp_check(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::zmp_check)).await
+    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::zmp_check)).await
 }
 
 /// The ZMP of the full multibody motion (from the rates of linear and
@@ -133,7 +133,7 @@ async fn zmp_check(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Re
     responses((status = 200, description = "The multibody ZMP per sample and its distance to the plan", body = api::MultibodyZmpResponse))
 )]
 async fn multibody_zmp(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::multibody_zmp)).await
+    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::multibody_zmp)).await
 }
 
 /// Each foot's centre of pressure and the combined ZMP from 6-axis
@@ -163,7 +163,7 @@ async fn ft_zmp(
             Err(e) => return problem_response(api::Problem::invalid("", format!("query string: {e}"))),
         };
         return solver
-            .run(move |ctx| match std::str::from_utf8(&body) {
+            .run(Lane::Light, move |ctx| match std::str::from_utf8(&body) {
                 Ok(text) => api::json::reply_until(api::ft_zmp_csv(text, &query, ctx), ctx.cancel),
                 Err(_) => api::reply::<()>(Err(api::Problem::new(
                     api::ProblemKind::MalformedJson,
@@ -173,7 +173,7 @@ async fn ft_zmp(
             .await;
     }
     match JsonBody::check(&headers) {
-        Ok(()) => solver.run(move |ctx| api::call(&body, ctx, api::ft_zmp)).await,
+        Ok(()) => solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::ft_zmp)).await,
         Err(r) => r,
     }
 }
@@ -189,7 +189,7 @@ async fn ft_zmp(
     responses((status = 200, description = "The static check on the slope", body = api::StaticResponse))
 )]
 async fn static_stability(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::static_check)).await
+    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::static_check)).await
 }
 
 /// A push during a planned walk, with seed 003's capture-point control
@@ -204,7 +204,7 @@ async fn static_stability(State(solver): State<Solver>, JsonBody(body): JsonBody
     responses((status = 200, description = "The push test", body = api::PushResponse))
 )]
 async fn push(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::push_test)).await
+    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::push_test)).await
 }
 
 /// Joint torques along a gait plan's joint trajectory or a given one, by
@@ -219,7 +219,7 @@ async fn push(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Respons
     responses((status = 200, description = "Joint efforts, foot wrenches and CoPs per sample", body = api::InverseDynamicsResponse))
 )]
 async fn inverse_dynamics(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::inverse_dynamics)).await
+    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::inverse_dynamics)).await
 }
 
 /// The actuator catalogue: hobby servos, linear actuators and the FORREST
@@ -242,7 +242,7 @@ async fn list_actuators() -> Response {
     responses((status = 200, description = "The sizing report", body = api::SizingResponse))
 )]
 async fn size_actuators(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::size_actuators)).await
+    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::size_actuators)).await
 }
 
 /// A drive model over a range of joint angles: its ratio, the joint torque
@@ -257,7 +257,7 @@ async fn size_actuators(State(solver): State<Solver>, JsonBody(body): JsonBody) 
     responses((status = 200, description = "The drive's curves or grid", body = api::DriveEvaluateResponse))
 )]
 async fn evaluate_drive(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::evaluate_drive)).await
+    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::evaluate_drive)).await
 }
 
 /// Seed 000's parallelogram biped as the preset: the paper's bought parts
@@ -283,7 +283,7 @@ async fn parallelogram_preset() -> Response {
     responses((status = 200, description = "The configuration, its points, the CoG deviation per pass and the static loads", body = api::parallelogram::ConfigurationResponse))
 )]
 async fn parallelogram_configuration(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_configuration)).await
+    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_configuration)).await
 }
 
 /// Every joint point and part CoG of given α, β, v_L, v_P, in the ground
@@ -296,7 +296,7 @@ async fn parallelogram_configuration(State(solver): State<Solver>, JsonBody(body
     responses((status = 200, description = "The points, the right sole, the base height and the CoG", body = api::parallelogram::ParallelogramForwardResponse))
 )]
 async fn parallelogram_forward(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_forward)).await
+    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_forward)).await
 }
 
 /// The static gait of seed 000's Fig. 10 (six phases a step, flat or on a
@@ -312,7 +312,7 @@ async fn parallelogram_forward(State(solver): State<Solver>, JsonBody(body): Jso
     responses((status = 200, description = "The gait, its loads and the sizing", body = api::parallelogram::ParallelogramGaitResponse))
 )]
 async fn parallelogram_gait(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_gait)).await
+    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_gait)).await
 }
 
 /// A turn on the rotating foot pad (seed 000 §7.1: 30° in 2 s): the pad
@@ -326,7 +326,7 @@ async fn parallelogram_gait(State(solver): State<Solver>, JsonBody(body): JsonBo
     responses((status = 200, description = "The turn, its torque and the sizing", body = api::parallelogram::ParallelogramTurnResponse))
 )]
 async fn parallelogram_turn(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_turn)).await
+    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_turn)).await
 }
 
 /// True when the client asks for CSV (`Accept: text/csv`).
@@ -348,10 +348,8 @@ fn wants_csv(headers: &HeaderMap) -> bool {
 async fn gait_plan(State(solver): State<Solver>, headers: HeaderMap, JsonBody(body): JsonBody) -> Response {
     let csv = wants_csv(&headers);
     solver
-        .run(
-            move |ctx| {
-                if csv { api::call_csv(&body, ctx, api::gait_plan_csv) } else { api::call(&body, ctx, api::gait_plan) }
-            },
-        )
+        .run(Lane::Heavy, move |ctx| {
+            if csv { api::call_csv(&body, ctx, api::gait_plan_csv) } else { api::call(&body, ctx, api::gait_plan) }
+        })
         .await
 }

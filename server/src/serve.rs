@@ -100,9 +100,12 @@ pub async fn serve(listener: TcpListener, config: Config, shutdown: impl Future<
     let _ = stop_tx.send(true);
     let all = u32::try_from(config.max_connections.max(1)).unwrap_or(u32::MAX);
     if tokio::time::timeout(config.shutdown_grace, connections.acquire_many(all)).await.is_err() {
-        tracing::warn!("shutdown grace of {:?} over: requests still in flight are abandoned", config.shutdown_grace);
+        solver.cancel_all();
+        tracing::warn!("shutdown grace of {:?} over: in-flight solves cancelled", config.shutdown_grace);
+        // Cancelled solves answer within milliseconds; connections stuck on
+        // a client are abandoned with the process.
+        let _ = tokio::time::timeout(Duration::from_millis(500), connections.acquire_many(all)).await;
     }
-    drop(solver);
     Ok(())
 }
 

@@ -9,15 +9,16 @@
 //! sets every registered token (the server's shutdown, after its grace
 //! period), and a request whose client goes away cancels its own.
 
+use crate::budget::ReplyBudget;
 use crate::{problem_response, reply_response};
-use axum::http::{HeaderValue, header};
-use axum::response::Response;
+use axum::http::{HeaderValue, StatusCode, header};
+use axum::response::{IntoResponse, Response};
 use gaitlab_core::api::{Cancel, Clock, Ctx, Problem, ProblemKind, Reply};
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 use std::sync::{Arc, Mutex, PoisonError};
 use std::time::Duration;
-use tokio::sync::Semaphore;
+use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 use tokio::time::{Instant, timeout, timeout_at};
 
 /// How long a cancelled solve may take to return before the request stops
@@ -25,12 +26,28 @@ use tokio::time::{Instant, timeout, timeout_at};
 /// (`core::api::limits`), so only a bug in core can exhaust it.
 const CANCEL_GRACE: Duration = Duration::from_secs(2);
 
-/// A bounded pool of solve slots.
+/// Two bounded pools of solve slots: one for heavy solves and a light
+/// lane for the operations whose work is small by their caps (URDF import,
+/// forward kinematics, static checks, F/T ZMP, drive curves, the
+/// parallelogram's configuration and forward kinematics), so that heavy
+/// solves cannot starve them; and the memory budget of replies in flight.
 #[derive(Clone)]
 pub struct Solver {
     permits: Arc<Semaphore>,
+    light: Arc<Semaphore>,
+    budget: ReplyBudget,
     timeout: Duration,
     live: Arc<Live>,
+}
+
+/// Which pool a route's solves use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Lane {
+    /// Solves whose work grows with the request: gait plans, CoM IK,
+    /// dynamics, sizing, push tests, ZMP checks of plans.
+    Heavy,
+    /// Operations cheap by their caps.
+    Light,
 }
 
 /// The tokens of every request waiting for a slot or solving.
@@ -91,8 +108,15 @@ impl Clock for WallClock {
 impl Solver {
     /// A pool of `slots` concurrent solves, each allowed `timeout` from
     /// arrival (queueing included).
-    pub fn new(slots: usize, timeout: Duration) -> Solver {
-        Solver { permits: Arc::new(Semaphore::new(slots.max(1))), timeout, live: Arc::default() }
+    /// `slots` for each lane, and `reply_budget` bytes for replies in flight.
+    pub fn new(slots: usize, timeout: Duration, reply_budget: usize) -> Solver {
+        Solver {
+            permits: Arc::new(Semaphore::new(slots.max(1))),
+            light: Arc::new(Semaphore::new(slots.max(1))),
+            budget: ReplyBudget::new(reply_budget),
+            timeout,
+            live: Arc::default(),
+        }
     }
 
     /// Runs `solve` on a blocking thread once a slot is free, with a
@@ -100,11 +124,18 @@ impl Solver {
     /// cannot get a slot in time gets 503 `overloaded`; one whose solve runs
     /// past the deadline has its token set, and gets 503 `solve_timeout`
     /// once the solve has returned (within about 50 ms) and freed its slot.
-    pub async fn run(&self, solve: impl FnOnce(&Ctx) -> Reply + Send + 'static) -> Response {
+    ///
+    /// A reply then waits, in its slot, for its share of the reply budget
+    /// (503 `overloaded` if it does not free up by the deadline).
+    pub async fn run(&self, lane: Lane, solve: impl FnOnce(&Ctx) -> Reply + Send + 'static) -> Response {
         let deadline = Instant::now() + self.timeout;
         let secs = self.timeout.as_secs_f64();
         let registration = self.live.register();
-        let Ok(Ok(permit)) = timeout_at(deadline, self.permits.clone().acquire_owned()).await else {
+        let pool = match lane {
+            Lane::Heavy => &self.permits,
+            Lane::Light => &self.light,
+        };
+        let Ok(Ok(permit)) = timeout_at(deadline, pool.clone().acquire_owned()).await else {
             return retry_later(Problem::new(
                 ProblemKind::Overloaded,
                 format!("every solver slot stayed busy for {secs} s"),
@@ -116,14 +147,13 @@ impl Solver {
         }
         let mut guard = CancelOnDrop(Some(cancel.clone()));
         let mut task = tokio::task::spawn_blocking(move || {
-            let _slot = permit;
             let registration = registration;
             let clock = WallClock(std::time::Instant::now());
-            solve(&Ctx::new(&clock, &registration.cancel))
+            (solve(&Ctx::new(&clock, &registration.cancel)), permit)
         });
         let response = match timeout_at(deadline, &mut task).await {
-            Ok(Ok(reply)) if is_cancelled(&reply) => retry_later(self.stopped(secs)),
-            Ok(Ok(reply)) => reply_response(reply),
+            Ok(Ok((reply, _))) if is_cancelled(&reply) => retry_later(self.stopped(secs)),
+            Ok(Ok((reply, slot))) => self.respond(reply, slot, deadline).await,
             Ok(Err(_)) => bug(),
             Err(_) => {
                 let late = Instant::now();
@@ -136,7 +166,9 @@ impl Solver {
                         );
                         match result {
                             // Finished before it saw the token: the answer stands.
-                            Ok(reply) if !is_cancelled(&reply) => reply_response(reply),
+                            Ok((reply, slot)) if !is_cancelled(&reply) => {
+                                self.respond(reply, slot, Instant::now() + CANCEL_GRACE).await
+                            }
                             Ok(_) => retry_later(self.timed_out(secs)),
                             Err(_) => bug(),
                         }
@@ -155,12 +187,28 @@ impl Solver {
         response
     }
 
+    /// `reply` once the reply budget has room for it (the solve slot
+    /// `_slot` is held until then), or 503 `overloaded` at `deadline`.
+    async fn respond(&self, reply: Reply, _slot: OwnedSemaphorePermit, deadline: Instant) -> Response {
+        if reply.is_problem() {
+            return reply_response(reply);
+        }
+        let (status, content_type) = (reply.status, reply.content_type);
+        match self.budget.admit(reply.body, deadline).await {
+            Some(body) => {
+                let status = StatusCode::from_u16(status).unwrap_or(StatusCode::OK);
+                (status, [(header::CONTENT_TYPE, content_type)], body).into_response()
+            }
+            None => retry_later(Problem::new(
+                ProblemKind::Overloaded,
+                "the server's memory for replies is taken by replies still being sent; retry shortly",
+            )),
+        }
+    }
+
     /// Sets the token of every request waiting for a slot or solving (and
     /// of every later one): each stops at its next poll and answers 503.
     /// For the server's shutdown, after its grace period.
-    // Not called yet: the shutdown that calls it is being rewritten in
-    // lib.rs and main.rs (which build the router and its `Solver`).
-    #[allow(dead_code)]
     pub fn cancel_all(&self) {
         self.live.shutting_down.store(true, Ordering::Relaxed);
         for cancel in self.live.tokens.lock().unwrap_or_else(PoisonError::into_inner).values() {
@@ -221,9 +269,9 @@ mod tests {
 
     #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
     async fn the_deadline_cancels_the_solve_and_frees_its_slot_before_answering() {
-        let solver = Solver::new(1, Duration::from_millis(100));
+        let solver = Solver::new(1, Duration::from_millis(100), 1 << 20);
         let started = Instant::now();
-        let r = solver.run(spin).await;
+        let r = solver.run(Lane::Heavy, spin).await;
         let took = started.elapsed();
         assert_eq!(r.status(), 503);
         assert_eq!(r.headers().get(header::RETRY_AFTER).map(|v| v.as_bytes()), Some(&b"1"[..]));
@@ -231,16 +279,16 @@ mod tests {
         // The slot and the registration are free as the 503 leaves.
         assert_eq!(solver.permits.available_permits(), 1);
         assert_eq!(solver.live(), 0);
-        let ok = solver.run(|_| reply(Ok(1))).await;
+        let ok = solver.run(Lane::Heavy, |_| reply(Ok(1))).await;
         assert_eq!(ok.status(), 200);
     }
 
     #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
     async fn cancel_all_stops_running_and_queued_solves() {
-        let solver = Solver::new(1, Duration::from_secs(60));
+        let solver = Solver::new(1, Duration::from_secs(60), 1 << 20);
         let (a, b) = (solver.clone(), solver.clone());
-        let running = tokio::spawn(async move { a.run(spin).await });
-        let queued = tokio::spawn(async move { b.run(spin).await });
+        let running = tokio::spawn(async move { a.run(Lane::Heavy, spin).await });
+        let queued = tokio::spawn(async move { b.run(Lane::Heavy, spin).await });
         while solver.live() < 2 {
             tokio::time::sleep(Duration::from_millis(1)).await;
         }
@@ -252,6 +300,6 @@ mod tests {
         assert!(started.elapsed() < Duration::from_secs(1), "{:?}", started.elapsed());
         assert_eq!((solver.live(), solver.permits.available_permits()), (0, 1));
         // Later requests are stopped too.
-        assert_eq!(solver.run(spin).await.status(), 503);
+        assert_eq!(solver.run(Lane::Heavy, spin).await.status(), 503);
     }
 }

@@ -36,7 +36,8 @@ struct ApiDoc;
 /// The spec of the server with default settings (what `openapi/openapi.json` holds).
 pub fn openapi() -> OpenApi {
     let config = Config::default();
-    let (_, spec) = routes::router(crate::Solver::new(1, config.solve_timeout)).split_for_parts();
+    let (_, spec) =
+        routes::router(crate::Solver::new(1, config.solve_timeout, config.reply_budget_bytes)).split_for_parts();
     finish(spec, &config)
 }
 
@@ -72,7 +73,10 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          {idle} s, and an idle keep-alive connection is closed after as long (`--idle-timeout-ms`); its body \
          within {body_s} s (408; `--body-timeout-ms`); a reply whose write makes no progress for {write} s is \
          dropped with its connection (`--write-timeout-ms`); at most {conns} connections are open at once, \
-         more get 503 `overloaded` and are closed (`--max-connections`). Every error, the HTTP layer's own \
+         more get 503 `overloaded` and are closed (`--max-connections`). Replies in flight share {budget} MiB \
+         (`--reply-budget-mb`): a reply waits for room and gets 503 `overloaded` at its deadline. Cheap \
+         operations (URDF import, forward kinematics, static checks, F/T ZMP, drive curves, the parallelogram's \
+         configuration and forward kinematics) have solve slots of their own. Every error, the HTTP layer's own \
          included, is `application/problem+json`.",
         body = config.max_body_bytes,
         timeout = config.solve_timeout.as_secs_f64(),
@@ -80,6 +84,7 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
         body_s = config.body_timeout.as_secs_f64(),
         write = config.write_timeout.as_secs_f64(),
         conns = config.max_connections,
+        budget = config.reply_budget_bytes >> 20,
     ));
     for (path, item) in doc.paths.paths.iter_mut() {
         for (method, op) in [(HttpMethod::Get, &mut item.get), (HttpMethod::Post, &mut item.post)] {

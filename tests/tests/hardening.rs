@@ -263,10 +263,12 @@ fn f01_deep_urdf_is_a_422_and_the_server_lives() {
 
 /// CCGD at a 1 µm step on many targets: minutes of work the caps allow.
 fn slow_com_ik() -> Value {
-    // Each target 9 mm from the last: ~9,500 iterations of 1 µm each,
-    // ~25 ms per target in a release build, 15 s in all.
-    let com: Vec<[f64; 3]> = (0..600).map(|k| [0.03 + 0.009 * f64::from(k % 2), 0.0, 0.70]).collect();
-    json!({"robot": {"preset": "forrest"}, "ik": {"method": "ccgd", "step_m": 1e-6, "max_iterations": 100_000},
+    // Each target 9 mm from the last: ~9,500 iterations of 1 µm each
+    // (~40,000 for the first), ~25 ms per target in a release build, ~7 s
+    // in all; 290 targets × 50,001 evaluations × 29 links is just under
+    // the CoM IK work cap.
+    let com: Vec<[f64; 3]> = (0..290).map(|k| [0.03 + 0.009 * f64::from(k % 2), 0.0, 0.70]).collect();
+    json!({"robot": {"preset": "forrest"}, "ik": {"method": "ccgd", "step_m": 1e-6, "max_iterations": 50_000},
            "left_sole": {"xyz_m": [0, 0.12, 0]}, "right_sole": {"xyz_m": [0, -0.12, 0]}, "com_m": com})
 }
 
@@ -356,14 +358,15 @@ fn f02_sigterm_exits_after_the_grace_period() {
 ///    their replies drove the memory to 2.4 GB.
 #[test]
 fn f03_replies_are_bounded_and_unread_replies_are_dropped() {
-    let server = Server::start(&["--write-timeout-ms", "1000", "--solve-timeout-ms", "30000"], None);
+    let server =
+        Server::start(&["--write-timeout-ms", "1000", "--solve-timeout-ms", "30000", "--reply-budget-mb", "64"], None);
     let huge = json!({"robot": {"preset": "forrest"}, "com_height_m": 0.7,
         "walk": {"steps": 290, "step_length_m": 0.2, "step_width_m": 0.24, "single_support_s": 0.8, "double_support_s": 0.2},
-        "joints": {"method": "newton"}});
+        "com_ik": {"method": "newton"}});
     let a = server.post("/v1/gait/plan", &huge);
     a.problem(422, "290-step plan with joints");
     println!("290-step plan with joints: 422 at {:?}", a.pointers());
-    assert!(a.pointers().iter().any(|p| p.starts_with("/walk")), "{:?}", a.pointers());
+    assert_eq!(a.pointers(), ["/walk/steps"]);
 
     // The largest accepted reply, asked for by 32 clients that never read.
     let big = json!({"robot": {"preset": "forrest"}, "com_height_m": 0.7,
@@ -399,10 +402,12 @@ fn f03_replies_are_bounded_and_unread_replies_are_dropped() {
         peak as f64 / 1e6,
         server.rss() as f64 / 1e6
     );
-    // Bound: the kernel's socket buffers hold part of each reply; the rest
-    // is dropped when the write stalls for 1 s. Without the write timeout
-    // the 32 replies stay in memory (32 × size).
-    assert!(peak < before + 16 * size as u64 + 200_000_000, "peak RSS {peak} B");
+    // Bound: the 64 MiB reply budget, the replies waiting in the two solve
+    // slots (and their serialisation, ×2 each), and 100 MB for the solves'
+    // own work. Without the budget and the write timeout the 32 replies
+    // stay in memory (32 × size).
+    let bound = before + (64 << 20) + 4 * size as u64 + 100_000_000;
+    assert!(peak < bound, "peak RSS {} MB over the bound of {} MB", peak >> 20, bound >> 20);
     drop(idle);
 }
 
@@ -473,7 +478,10 @@ fn f05_imports_hold_the_model_caps() {
     let chain = |n: usize, kind: &str| {
         let mut u = String::from("<robot name=\"big\"><link name=\"l0\"/>");
         for i in 1..n {
-            u += &format!("<link name=\"l{i}\"/><joint name=\"j{i}\" type=\"{kind}\"><parent link=\"l{}\"/><child link=\"l{i}\"/></joint>", i - 1);
+            u += &format!(
+                "<link name=\"l{i}\"/><joint name=\"j{i}\" type=\"{kind}\"><parent link=\"l{}\"/><child link=\"l{i}\"/></joint>",
+                i - 1
+            );
         }
         u + "</robot>"
     };

@@ -2,8 +2,8 @@
 //! generator → the walking pattern, its diagnostics and, on request, the
 //! joint trajectories; as JSON or as CSV (one row per sample).
 
-use super::json;
 use super::cancel::{Cancel, cancelled};
+use super::json;
 use super::limits::{MAX_ZMP_QP_SAMPLES, check_com_ik_work, check_output, output_values};
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
