@@ -128,19 +128,17 @@ impl Solver {
             Err(_) => {
                 let late = Instant::now();
                 cancel.cancel();
+                // Even a solve that finished before it saw the token is past
+                // the limit: the answer is the 503 either way.
                 match timeout(CANCEL_GRACE, &mut task).await {
-                    Ok(result) => {
+                    Ok(Ok(_)) => {
                         tracing::debug!(
                             "solve stopped {:.1} ms after its deadline",
                             late.elapsed().as_secs_f64() * 1e3
                         );
-                        match result {
-                            // Finished before it saw the token: the answer stands.
-                            Ok(reply) if !is_cancelled(&reply) => reply_response(reply),
-                            Ok(_) => retry_later(self.timed_out(secs)),
-                            Err(_) => bug(),
-                        }
+                        retry_later(self.timed_out(secs))
                     }
+                    Ok(Err(_)) => bug(),
                     Err(_) => {
                         tracing::warn!(
                             "a cancelled solve did not return within {} s; it keeps its slot until it does",

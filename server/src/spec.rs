@@ -5,8 +5,12 @@
 use crate::{Config, routes};
 use gaitlab_core::api::Problem;
 use gaitlab_core::api::drives::{MAX_CURVE_SAMPLES, MAX_GRID_SAMPLES};
-use gaitlab_core::api::limits::{MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES, MAX_URDF_BYTES};
+use gaitlab_core::api::limits::{
+    COM_IK_LEG_LINKS, MAX_COM_IK_WORK, MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_OUTPUT_VALUES, MAX_POLYGON_VERTICES,
+    MAX_URDF_BYTES, MAX_ZMP_QP_SAMPLES,
+};
 use gaitlab_core::api::motion::MAX_TRAJECTORY_SAMPLES;
+use gaitlab_core::kinematics::com_ik::NewtonConfig;
 use gaitlab_core::parallelogram::gait::{MAX_GAIT_SAMPLES, MAX_GAIT_STEPS};
 use gaitlab_core::parallelogram::turn::MAX_TURN_SAMPLES;
 use utoipa::OpenApi as _;
@@ -52,14 +56,21 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          JSON → 400, wrong content type → 415, body too large → 413, invalid or infeasible → 422, busy or \
          too slow → 503 with `Retry-After`.\n\n\
          **Limits.** Request body ≤ {body} bytes (413 beyond; server flag `--max-body-bytes`); each solve \
-         ≤ {timeout} s including queueing (503 `solve_timeout`; `--solve-timeout-ms`); concurrent solves \
-         bounded (`--max-concurrent-solves`; 503 `overloaded` when none frees up in time). Models: ≤ \
+         ≤ {timeout} s including queueing (503 `solve_timeout`; `--solve-timeout-ms`): a solve past it is \
+         stopped, and the 503 is sent once its slot is free again; concurrent solves bounded \
+         (`--max-concurrent-solves`; 503 `overloaded` when none frees up in time). Models: ≤ \
          {MAX_LINKS} links, ≤ {MAX_JOINTS} joints, ≤ {MAX_FRAMES} frames, ≤ {MAX_POLYGON_VERTICES} sole \
          vertices; URDF text ≤ {MAX_URDF_BYTES} bytes. Explicit joint trajectories ≤ {MAX_TRAJECTORY_SAMPLES} \
          samples; drive curves ≤ {MAX_CURVE_SAMPLES} samples, ankle grids ≤ {MAX_GRID_SAMPLES}² poses; \
-         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples.",
+         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples. \
+         Work and replies are capped too, before anything is solved (422 `invalid_request` naming the field \
+         to shrink and what fits): CoM IK work — CoM targets (or plan samples) × evaluations at the \
+         iteration cap (CCGD: 1 per iteration; Newton: {newton}) × (the robot's links + {COM_IK_LEG_LINKS}) — ≤ \
+         {MAX_COM_IK_WORK}; plans with the `zmp_qp` generator ≤ {MAX_ZMP_QP_SAMPLES} samples; every reply ≤ \
+         {MAX_OUTPUT_VALUES} numbers (samples × fields, about 40 MB of JSON).",
         body = config.max_body_bytes,
         timeout = config.solve_timeout.as_secs_f64(),
+        newton = NewtonConfig::default().max_halvings + 2,
     ));
     for (path, item) in doc.paths.paths.iter_mut() {
         for (method, op) in [(HttpMethod::Get, &mut item.get), (HttpMethod::Post, &mut item.post)] {

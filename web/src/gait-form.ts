@@ -85,7 +85,7 @@ const COM_IK_METHODS: readonly {
     settings: [
       { key: "tolerance_m", label: "Tolerance ε", unit: "mm", step: 0.1, placeholder: "1", title: "Stop when |achieved CoM − target| is below ε; default 1 mm." },
       { key: "step_m", label: "Pelvis step a", unit: "mm", step: 0.1, placeholder: "1", title: "CCGD's pelvis step a; default 1 mm." },
-      { key: "max_iterations", label: "Max iterations", unit: "count", step: 100, placeholder: "10000", title: "Iteration cap per sample; default 10,000." },
+      { key: "max_iterations", label: "Max iterations", unit: "count", step: 100, placeholder: "500", title: "Iteration cap per sample; default 500." },
     ],
   },
 ];
