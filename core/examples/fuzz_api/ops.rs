@@ -1,0 +1,313 @@
+//! The operations under test and their seed inputs.
+//!
+//! [`OPS`] is the one place that says how each operation is called: the
+//! way the server's routes and the WASM exports call it, through
+//! `api::call` on the body bytes. A change of the operations' signatures
+//! is a one-line change per operation here.
+
+use crate::mutate::J;
+use gaitlab_core::api::{self, Reply};
+use serde_json::{Value, json};
+use std::path::Path;
+
+/// One case's input: the body bytes, and for the CSV form of the F/T ZMP
+/// the query parameters as a JSON object (as the WASM export takes them).
+#[derive(Debug, Clone, Default)]
+pub struct Input {
+    pub body: Vec<u8>,
+    pub query: Option<Vec<u8>>,
+}
+
+/// How an operation's inputs are generated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// A JSON body, mutated as a tree and as bytes.
+    Json,
+    /// A JSON body whose `urdf` string is also mutated as XML text.
+    Urdf,
+    /// A CSV body (mutated as text and bytes) and a JSON query object.
+    FtCsv,
+}
+
+/// An operation under test.
+pub struct Op {
+    /// The WASM export's name (`tests/src/lib.rs`'s operation names).
+    pub name: &'static str,
+    /// The HTTP route and the spec path whose request example seeds it.
+    pub path: &'static str,
+    /// Extra `curl` header for the route (`accept` for the CSV plan).
+    pub header: &'static str,
+    pub kind: Kind,
+    /// The call, exactly as the server and the WASM bundle make it.
+    pub call: fn(&Input) -> Reply,
+}
+
+const JSON: &str = "content-type: application/json";
+
+/// Every POST operation. The call table.
+pub const OPS: &[Op] = &[
+    Op {
+        name: "import_urdf",
+        path: "/v1/robots/import/urdf",
+        header: JSON,
+        kind: Kind::Urdf,
+        call: |i| api::call(&i.body, api::import_urdf),
+    },
+    Op {
+        name: "forward_kinematics",
+        path: "/v1/kinematics/forward",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::forward_kinematics),
+    },
+    Op {
+        name: "com_ik",
+        path: "/v1/kinematics/com-ik",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::com_ik),
+    },
+    Op {
+        name: "gait_plan",
+        path: "/v1/gait/plan",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, |r| api::gait_plan(r, &api::NoClock)),
+    },
+    Op {
+        name: "gait_plan_csv",
+        path: "/v1/gait/plan",
+        header: "accept: text/csv",
+        kind: Kind::Json,
+        call: |i| api::call_csv(&i.body, |r| api::gait_plan_csv(r, &api::NoClock)),
+    },
+    Op {
+        name: "zmp_check",
+        path: "/v1/stability/zmp-check",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::zmp_check),
+    },
+    Op {
+        name: "multibody_zmp",
+        path: "/v1/stability/multibody-zmp",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::multibody_zmp),
+    },
+    Op {
+        name: "ft_zmp",
+        path: "/v1/stability/ft-zmp",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::ft_zmp),
+    },
+    Op {
+        name: "ft_zmp_csv",
+        path: "/v1/stability/ft-zmp",
+        header: "content-type: text/csv",
+        kind: Kind::FtCsv,
+        call: ft_zmp_csv,
+    },
+    Op {
+        name: "static_check",
+        path: "/v1/stability/static",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::static_check),
+    },
+    Op {
+        name: "push_test",
+        path: "/v1/stability/push",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::push_test),
+    },
+    Op {
+        name: "inverse_dynamics",
+        path: "/v1/dynamics/inverse",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::inverse_dynamics),
+    },
+    Op {
+        name: "size_actuators",
+        path: "/v1/actuators/size",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::size_actuators),
+    },
+    Op {
+        name: "evaluate_drive",
+        path: "/v1/drives/evaluate",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::evaluate_drive),
+    },
+    Op {
+        name: "parallelogram_configuration",
+        path: "/v1/parallelogram/configuration",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::parallelogram::parallelogram_configuration),
+    },
+    Op {
+        name: "parallelogram_forward",
+        path: "/v1/parallelogram/forward",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::parallelogram::parallelogram_forward),
+    },
+    Op {
+        name: "parallelogram_gait",
+        path: "/v1/parallelogram/gait",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::parallelogram::parallelogram_gait),
+    },
+    Op {
+        name: "parallelogram_turn",
+        path: "/v1/parallelogram/turn",
+        header: JSON,
+        kind: Kind::Json,
+        call: |i| api::call(&i.body, api::parallelogram::parallelogram_turn),
+    },
+];
+
+/// The CSV form as the server's route runs it: the query first (a 422),
+/// then the body's UTF-8 (a 400), then core.
+fn ft_zmp_csv(i: &Input) -> Reply {
+    let query = match api::parse::<api::FtCsvQuery>(i.query.as_deref().unwrap_or(b"{}")) {
+        Ok(q) => q,
+        Err(p) => return api::reply::<()>(Err(p)),
+    };
+    match std::str::from_utf8(&i.body) {
+        Ok(text) => api::reply(api::ft_zmp_csv(text, &query)),
+        Err(_) => {
+            api::reply::<()>(Err(api::Problem::new(api::ProblemKind::MalformedJson, "the CSV body is not UTF-8 text")))
+        }
+    }
+}
+
+/// A seed: a JSON tree (for the CSV form, `{"csv": text, "query": {…}}`).
+pub type Seed = J;
+
+/// The repository root (the example runs from anywhere).
+pub fn repo_root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR")).parent().unwrap_or(Path::new(".."))
+}
+
+fn read_json(path: &Path) -> Value {
+    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// Seeds of `op`: its request schema's example in `openapi/openapi.json`,
+/// the golden cases' inputs for it, a few hand-picked variants (the URDF
+/// of `tests/data`, an explicit trajectory, the CSV form), and each of
+/// these again with its preset robots replaced by their inline models.
+pub fn seeds(op: &Op, spec: &Value) -> Vec<Seed> {
+    let mut seeds: Vec<Value> = Vec::new();
+    let schema_ref = spec["paths"][op.path]["post"]["requestBody"]["content"]["application/json"]["schema"]["$ref"]
+        .as_str()
+        .and_then(|r| r.rsplit('/').next())
+        .unwrap_or_default();
+    let example = &spec["components"]["schemas"][schema_ref]["example"];
+    if !example.is_null() && op.kind != Kind::FtCsv {
+        seeds.push(example.clone());
+    }
+    let golden_op = op.name.trim_end_matches("_csv");
+    if let Ok(dir) = std::fs::read_dir(repo_root().join("tests/golden")) {
+        let mut files: Vec<_> = dir.filter_map(Result::ok).map(|e| e.path()).collect();
+        files.sort();
+        for file in files {
+            let case = read_json(&file);
+            if case["call"]["op"] == golden_op && op.kind != Kind::FtCsv {
+                seeds.push(case["call"]["arg"].clone());
+            }
+        }
+    }
+    let forrest_walk = json!({"robot": {"preset": "forrest"}, "walk": {"steps": 4, "step_length_m": 0.2, "step_width_m": 0.24,
+        "single_support_s": 0.8, "double_support_s": 0.2}, "com_height_m": 0.7});
+    let trajectory = json!({"robot": {"preset": "forrest"}, "dt_s": 0.01, "joints": ["l_knee", "r_knee"],
+        "q": [[0.0, 0.0], [0.1, 0.1], [0.2, 0.15], [0.25, 0.2], [0.2, 0.2]],
+        "base_m": [[0.0, 0.0, 0.9], [0.001, 0.0, 0.9], [0.002, 0.0, 0.9], [0.003, 0.0, 0.9], [0.004, 0.0, 0.9]],
+        "support": ["double", "double", "left", "left", "double"]});
+    match op.name {
+        "import_urdf" => {
+            let urdf = std::fs::read_to_string(repo_root().join("tests/data/biped12.urdf")).unwrap_or_default();
+            seeds.push(json!({"urdf": urdf, "feet": [{"side": "left", "link": "l_sole"}, {"side": "right", "link": "r_sole"}]}));
+        }
+        "multibody_zmp" | "inverse_dynamics" => seeds.push(json!({"trajectory": trajectory})),
+        "size_actuators" => {
+            seeds.push(
+                json!({"trajectory": trajectory, "joints": [{"joints": ["l_knee"], "actuator": "forrest_knee"}]}),
+            );
+        }
+        "zmp_check" => seeds.push(json!({"plan": forrest_walk, "required_margin_m": 0.02})),
+        "ft_zmp_csv" => {
+            seeds.push(json!({"csv": "t_s,left_fx_n,left_fy_n,left_fz_n,left_mx_nm,left_my_nm,left_mz_nm,right_fx_n,right_fy_n,right_fz_n,right_mx_nm,right_my_nm,right_mz_nm\n0,1,0,120,0.5,-2,0,0,0,80,0,1,0\n0.005,2,0,140,0.4,-2.5,0,0,0,60,0,1.2,0\n",
+                "query": {"sensor_height_m": 0.03, "left_y_m": 0.12, "right_y_m": -0.12, "mu": 0.8}}));
+            seeds.push(json!({"csv": "left_fx_n,left_fy_n,left_fz_n,left_mx_nm,left_my_nm,left_mz_nm,left_x_m,left_y_m,left_yaw_rad\n0,0,100,0,-2,0,0,0.1,0\n0,0,100,0,-4,0,0.01,0.1,0.1\n",
+                "query": {"dt_s": 0.01, "threshold_n": 5}}));
+        }
+        _ => {}
+    }
+    let inline: Vec<Value> = seeds.iter().filter_map(inline_robots).collect();
+    seeds.extend(inline);
+    seeds.iter().map(J::from_value).collect()
+}
+
+/// `value` with every `{"preset": id}` replaced by `{"model": …}`, the
+/// preset's full model (`GET /v1/robots/{id}`); `None` if it has none.
+fn inline_robots(value: &Value) -> Option<Value> {
+    fn walk(v: &mut Value, found: &mut bool) {
+        match v {
+            Value::Object(m) => {
+                if let (1, Some(Value::String(id))) = (m.len(), m.get("preset"))
+                    && let Ok(model) = api::get_robot(id)
+                    && let Ok(model) = serde_json::to_value(model)
+                {
+                    *v = json!({"model": model});
+                    *found = true;
+                    return;
+                }
+                m.values_mut().for_each(|v| walk(v, found));
+            }
+            Value::Array(a) => a.iter_mut().for_each(|v| walk(v, found)),
+            _ => {}
+        }
+    }
+    let mut out = value.clone();
+    let mut found = false;
+    walk(&mut out, &mut found);
+    found.then_some(out)
+}
+
+/// The strings the mutators draw from: the spec's enum values, property
+/// names and string examples.
+pub fn spec_strings(spec: &Value, out: &mut Vec<String>) {
+    match spec {
+        Value::Object(m) => {
+            for (k, v) in m {
+                match (k.as_str(), v) {
+                    ("enum", Value::Array(values)) => {
+                        out.extend(values.iter().filter_map(|s| s.as_str().map(String::from)))
+                    }
+                    ("properties", Value::Object(props)) => out.extend(props.keys().cloned()),
+                    ("description", _) => continue,
+                    _ => {}
+                }
+                spec_strings(v, out);
+            }
+        }
+        Value::Array(a) => a.iter().for_each(|v| spec_strings(v, out)),
+        Value::String(s) if s.len() < 40 && !s.contains(' ') => out.push(s.clone()),
+        _ => {}
+    }
+}
+
+/// The spec (`openapi/openapi.json`).
+pub fn spec() -> Value {
+    read_json(&repo_root().join("openapi/openapi.json"))
+}
