@@ -61,6 +61,7 @@ pub struct StaticRequest {
     pub pose: Option<PoseIn>,
     /// CoG in the slope frame (m), with `support_polygon_m`.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub cog_m: Option<[f64; 3]>,
     /// Support polygon on the slope (slope frame x–y, m); hulled.
     #[serde(default)]
@@ -277,6 +278,7 @@ pub struct PushRequest {
     pub gain_per_s: Option<f64>,
     /// Mass (kg), default the robot's total mass.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
     pub mass_kg: Option<f64>,
     /// Also find the largest push in that direction at that instant by bisection (default false).
     #[serde(default)]

@@ -37,11 +37,13 @@ pub struct ComIkRequest {
     pub right_sole: Origin,
     /// Base orientation (world), held fixed; default level, yaw 0.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub base_rpy_rad: [f64; 3],
     /// Where to start the first solve (m, world); default the first target
     /// plus the zero pose's base-to-CoM offset. Later targets start from the
     /// previous solution.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub initial_base_m: Option<[f64; 3]>,
     /// CoM targets (m, world), 1 to 60,000, solved in order.
     pub com_m: Vec<[f64; 3]>,

@@ -70,9 +70,11 @@ pub enum DriveSpec {
     BallScrewKnee {
         /// Thigh pivot A (m), default (0.235, 0.065).
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         thigh_point_m: Option<[f64; 2]>,
         /// Calf pivot B at q = 0 (m), default (−0.08, 0.065).
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         calf_point_m: Option<[f64; 2]>,
         /// Screw lead per revolution (m), default 0.004.
         #[serde(default)]
@@ -88,6 +90,7 @@ pub enum DriveSpec {
         efficiency: Option<EfficiencySpec>,
         /// Shortest and longest pivot distance the screw allows (m); default no travel check.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         screw_length_range_m: Option<[f64; 2]>,
     },
     /// Seed 003's two-slider parallel ankle (eqs 10–17) on two joints
@@ -107,9 +110,11 @@ pub enum DriveSpec {
         calf_length_m: Option<f64>,
         /// Cable drum radius of each motor (m), default 0.01.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         drum_radius_m: Option<[f64; 2]>,
         /// Slider travel, as positions along the calf from the ankle (m), default 0.12–0.23.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         slider_travel_m: Option<[f64; 2]>,
         /// Cable spring stiffness (N/m), default 64,000.
         #[serde(default)]
@@ -123,6 +128,7 @@ pub enum DriveSpec {
         /// Sign of the robot's two joints against the paper's q11 (about y)
         /// and q12 (about z); default (−1, −1), the FORREST preset's.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         joint_signs: Option<[f64; 2]>,
     },
     /// A linear actuator on a prismatic joint or pinned across a revolute one (seed 000).
@@ -152,8 +158,10 @@ pub enum LinkGeometrySpec {
     /// Pinned between the links of a revolute joint (axis at the origin, plane of motion).
     Revolute {
         /// Rear pin on the parent (m).
+        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         parent_point_m: [f64; 2],
         /// Rod-end pin on the child at q = 0 (m).
+        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         child_point_m: [f64; 2],
         /// Pin-to-pin length fully retracted (m).
         retracted_length_m: f64,
@@ -397,12 +405,14 @@ pub struct DriveEvaluateRequest {
     /// working range (knee: between its dead centres; linear link: its
     /// stroke); required for the others.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub range: Option<[f64; 2]>,
     /// Samples along the range (2 to 10,000; default 101; ankle: per axis, 2 to 200, default 41).
     #[serde(default)]
     pub samples: Option<usize>,
     /// Ankle only: the second joint's (q12) range, default the same as `range`.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub range_2: Option<[f64; 2]>,
     /// The actuator whose limits to carry to the joint: a catalogue id or inline.
     #[serde(default)]

@@ -67,6 +67,7 @@ pub struct InverseDynamicsRequest {
     pub trajectory: Option<Box<JointTrajectoryIn>>,
     /// Gravity (m/s², along −z), default 9.80665.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(minimum = 0.0))]
     pub gravity_mps2: Option<f64>,
     /// Contact settings.
     #[serde(default)]

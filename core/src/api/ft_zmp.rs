@@ -23,8 +23,10 @@ pub const MAX_FT_SAMPLES: usize = 200_000;
 #[serde(deny_unknown_fields)]
 pub struct WrenchIn {
     /// Force (N), sensor axes.
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub force_n: [f64; 3],
     /// Moment about the sensor origin (N·m), sensor axes.
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub torque_nm: [f64; 3],
 }
 
@@ -100,6 +102,7 @@ pub struct FtZmpRequest {
     #[serde(default)]
     pub setup: Option<FtSetup>,
     /// One entry per sample, at most 200,000.
+    #[cfg_attr(feature = "openapi", schema(min_items = 1, max_items = 200000))]
     pub readings: Vec<ReadingIn>,
 }
 

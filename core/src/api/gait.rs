@@ -271,18 +271,22 @@ pub struct GaitPlanRequest {
     #[serde(default)]
     pub footsteps: Option<FootstepsIn>,
     /// Walking CoM height above the ground (m).
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
     pub com_height_m: f64,
     /// Swing-foot apex height (m), default 0.05.
     #[serde(default = "default_step_height")]
+    #[cfg_attr(feature = "openapi", schema(minimum = 0.0))]
     pub step_height_m: f64,
     /// Sample period (s), default 0.005; the plan may have at most 60,000 samples.
     #[serde(default = "default_dt")]
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
     pub dt_s: f64,
     /// The generator (default `{"type": "lipm"}`).
     #[serde(default = "default_generator")]
     pub generator: GeneratorIn,
     /// Gravity (m/s²), default 9.80665.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
     pub gravity_mps2: Option<f64>,
     /// Also compute joint trajectories by CoM IK (default: no).
     #[serde(default)]

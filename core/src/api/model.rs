@@ -54,9 +54,11 @@ impl From<Side> for SideName {
 pub struct Origin {
     /// Translation (m).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub xyz_m: [f64; 3],
     /// Fixed-axis roll, pitch, yaw (rad): `R = Rz(yaw) Ry(pitch) Rx(roll)`.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub rpy_rad: [f64; 3],
 }
 
@@ -119,6 +121,7 @@ pub struct Link {
     pub mass_kg: f64,
     /// Centre of mass in the link frame (m).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub com_m: [f64; 3],
     /// Inertia about the centre of mass, in the link frame.
     #[serde(default)]
@@ -191,6 +194,7 @@ pub struct Joint {
     #[serde(default)]
     pub origin: Origin,
     /// Axis in the joint frame (any non-zero length; normalised).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub axis: [f64; 3],
     /// Position, velocity and effort limits.
     #[serde(default)]

@@ -100,8 +100,10 @@ pub struct ParallelogramModelIn {
     /// The part masses (kg).
     pub masses_kg: MassesIn,
     /// \[min, max\] of α and β (rad), within (−π/2, π/2).
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub angle_range_rad: [f64; 2],
     /// \[min, max\] of v_L and v_P, the linear actuators' extensions (m).
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub stroke_range_m: [f64; 2],
     /// Each sole's length along x (m), > 0.
     pub sole_length_m: f64,
@@ -654,6 +656,7 @@ pub struct ParallelogramGaitRequest {
     pub first_swing: Option<SideName>,
     /// Durations of Fig. 10's phases 1–6 (s): 1 and 6 ≥ 0, 2–5 > 0; default [1, 2, 2, 2, 2, 2].
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_items = 6, max_items = 6))]
     pub phase_durations_s: Option<[f64; 6]>,
     /// Sample period (s), > 0, at most 100,000 samples; default 0.02.
     #[serde(default)]
@@ -1113,6 +1116,7 @@ pub struct ParallelogramTurnRequest {
     pub safety_factor: Option<f64>,
     /// Supply voltage (V), default 6.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
     pub supply_v: Option<f64>,
 }
 

@@ -272,6 +272,7 @@ pub struct MultibodyZmpRequest {
     pub trajectory: Option<Box<JointTrajectoryIn>>,
     /// Gravity (m/s²), default 9.80665.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
     pub gravity_mps2: Option<f64>,
 }
 

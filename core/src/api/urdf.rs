@@ -43,6 +43,7 @@ pub struct UrdfImportRequest {
     pub feet: Vec<UrdfFootRequest>,
     /// Model name (default: the URDF robot name).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(min_length = 1))]
     pub name: Option<String>,
 }
 
