@@ -7,7 +7,10 @@
 //! cargo run --release -p gaitlab-core --example cancel_latency [CASE …]
 //! ```
 //!
-//! `--full` also times each case uncancelled (minutes).
+//! `--full` also times each case uncancelled (minutes). Besides the wall
+//! clock it reports the CPU time the solving thread spent between the
+//! token and its return (Linux's `/proc/…/schedstat`), which does not grow
+//! with the machine's load.
 
 use gaitlab_core::api::{self, Cancel, Ctx, NoClock, Reply};
 use serde_json::{Value, json};
@@ -93,8 +96,8 @@ fn cases() -> Vec<Case> {
             delays_ms: &[5, 20, 50, 100, 200, 400],
         },
         Case {
-            name: "gait zmp_qp, 3,981 samples (18 steps at 5 ms)",
-            body: plan(json!({"type": "zmp_qp"}), 18, 0.005),
+            name: "gait zmp_qp, 2,401 samples (10 steps at 5 ms)",
+            body: plan(json!({"type": "zmp_qp"}), 10, 0.005),
             op: |b, c| api::call(b, c, api::gait_plan),
             delays_ms: &[2, 5, 10, 15, 20, 25, 30, 40, 50, 60, 70, 80, 100, 150, 200],
         },
@@ -169,21 +172,43 @@ fn cases() -> Vec<Case> {
     ]
 }
 
-/// Runs `op` on `body` with a fresh token set after `delay`; the time from
-/// setting it to the call's return, and the reply.
-fn cancelled_after(op: Op, body: &[u8], delay: Duration) -> (Option<Duration>, Reply) {
+/// CPU time a thread has run \[ns\] (Linux's schedstat), so that the
+/// numbers do not depend on what else the machine runs.
+fn cpu_ns(thread: &str) -> Option<u64> {
+    std::fs::read_to_string(format!("{thread}/schedstat")).ok()?.split_whitespace().next()?.parse().ok()
+}
+
+/// The solving thread's `/proc` directory.
+fn this_thread() -> String {
+    std::fs::read_link("/proc/thread-self")
+        .map(|p| format!("/proc/{}", p.display()))
+        .unwrap_or_else(|_| "/proc/thread-self".into())
+}
+
+/// Runs `op` on `body` with a fresh token set after `delay`; the wall-clock
+/// time from setting it to the call's return, the CPU time the solving
+/// thread spent in between, and the reply.
+fn cancelled_after(op: Op, body: &[u8], delay: Duration) -> (Option<(Duration, Duration)>, Reply) {
     let cancel = Cancel::new();
     std::thread::scope(|s| {
         let token = cancel.clone();
+        let (tx, rx) = std::sync::mpsc::channel();
         let call = s.spawn(move || {
+            let _ = tx.send(this_thread());
             let reply = op(body, &Ctx::new(&NoClock, &token));
-            (Instant::now(), reply)
+            (Instant::now(), cpu_ns("/proc/thread-self"), reply)
         });
+        let thread = rx.recv().expect("the solving thread starts");
         std::thread::sleep(delay);
+        let cpu_at_set = cpu_ns(&thread);
         let set = Instant::now();
         cancel.cancel();
-        let (done, reply) = call.join().expect("the call returns");
-        (done.checked_duration_since(set), reply)
+        let (done, cpu_at_return, reply) = call.join().expect("the call returns");
+        let cpu = match (cpu_at_set, cpu_at_return) {
+            (Some(a), Some(b)) => Duration::from_nanos(b.saturating_sub(a)),
+            _ => Duration::ZERO,
+        };
+        (done.checked_duration_since(set).map(|wall| (wall, cpu)), reply)
     })
 }
 
@@ -208,14 +233,18 @@ fn main() {
                 r.body.len()
             );
         }
-        let mut worst = Duration::ZERO;
+        let (mut worst, mut worst_cpu) = (Duration::ZERO, Duration::ZERO);
         let mut report = Vec::new();
         for &d in case.delays_ms {
             let (latency, reply) = cancelled_after(case.op, &body, Duration::from_millis(d));
             match latency {
-                Some(l) if reply.status == 503 => {
-                    worst = worst.max(l);
-                    report.push(format!("{d} ms → {:.1} ms", l.as_secs_f64() * 1e3));
+                Some((wall, cpu)) if reply.status == 503 => {
+                    (worst, worst_cpu) = (worst.max(wall), worst_cpu.max(cpu));
+                    report.push(format!(
+                        "{d} ms → {:.1} ms ({:.1} ms CPU)",
+                        wall.as_secs_f64() * 1e3,
+                        cpu.as_secs_f64() * 1e3
+                    ));
                 }
                 Some(_) => report.push(format!("{d} ms → {} before the token", reply.status)),
                 None => report.push(format!(
@@ -229,6 +258,12 @@ fn main() {
                 )),
             }
         }
-        println!("{}: longest wait {:.1} ms [{}]", case.name, worst.as_secs_f64() * 1e3, report.join(", "));
+        println!(
+            "{}: longest wait {:.1} ms, {:.1} ms of CPU [{}]",
+            case.name,
+            worst.as_secs_f64() * 1e3,
+            worst_cpu.as_secs_f64() * 1e3,
+            report.join(", ")
+        );
     }
 }

@@ -86,15 +86,15 @@ fn cases() -> Vec<Rejection<'static>> {
             "/plan/com_ik/max_iterations",
         ),
         (
-            "the ZMP QP over 4,000 samples (18 steps at 5 ms: 3,981; 19: 4,181)",
+            "the ZMP QP over 2,500 samples (10 steps at 5 ms: 2,401; 11: 2,601)",
             "gait_plan",
-            plan(19, json!({"generator": {"type": "zmp_qp"}})),
+            plan(11, json!({"generator": {"type": "zmp_qp"}})),
             "/walk/steps",
         ),
         (
-            "the ZMP QP over explicit footsteps of 20 s",
+            "the ZMP QP over explicit footsteps of 12.5 s",
             "gait_plan",
-            footsteps_plan(20.0, json!({"generator": {"type": "zmp_qp"}})),
+            footsteps_plan(12.5, json!({"generator": {"type": "zmp_qp"}})),
             "/footsteps",
         ),
         (
@@ -163,13 +163,13 @@ fn the_cap_messages_give_the_allowed_range() {
             && d.contains("at most 34892 samples"),
         "{d}"
     );
-    let d = detail("gait_plan", plan(19, json!({"generator": {"type": "zmp_qp"}})));
+    let d = detail("gait_plan", plan(11, json!({"generator": {"type": "zmp_qp"}})));
     assert!(d.contains(&format!("at most {MAX_ZMP_QP_SAMPLES}")), "{d}");
     let ok = |op: &str, arg: Value| {
         let a = call_core(&Call { op: op.into(), arg });
         assert_eq!(a.status, 200, "{}", a.body);
     };
     ok("com_ik", com_ik(json!({"preset": "forrest"}), json!({"method": "ccgd", "max_iterations": 77_585}), 200));
-    ok("gait_plan", plan(18, json!({"generator": {"type": "zmp_qp"}})));
+    ok("gait_plan", plan(10, json!({"generator": {"type": "zmp_qp"}})));
     ok("parallelogram_gait", json!({"steps": 100, "points": false, "dt_s": 0.04}));
 }

@@ -182,7 +182,7 @@ mod tests {
                 plan(json!({"type": "preview_control", "preview_horizon_s": 400.0}), 290),
                 plan(json!({"type": "preview_control"}), 2),
             ),
-            ("gait_plan zmp_qp", call_gait, plan(json!({"type": "zmp_qp"}), 18), plan(json!({"type": "zmp_qp"}), 2)),
+            ("gait_plan zmp_qp", call_gait, plan(json!({"type": "zmp_qp"}), 10), plan(json!({"type": "zmp_qp"}), 2)),
             (
                 "zmp_check",
                 |b, c| api::call(b, c, api::zmp_check),

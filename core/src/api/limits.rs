@@ -21,19 +21,30 @@
 //!
 //! The rest is linear in capped sizes. Measured at the caps (release build,
 //! single-threaded, on the 2-core development machine shared with other
-//! work, so ±50 %): preview control with a 60,000-sample plan and a 400 s
-//! horizon 2.0 s (its preview sum, O(samples × horizon), is bounded by
-//! samples² / 2); inverse dynamics and sizing of a 58,401-sample FORREST
-//! plan 2.1–2.3 s; `zmp-check` of 1,000,000 points against a 256-vertex
-//! polygon 2.0 s; F/T ZMP of 200,000 readings 1.0 s; the parallelogram gait
-//! of 100 steps at 100,000 samples 0.9 s.
+//! work, so ±50 %; `examples/cancel_latency.rs --full` reruns them): CoM IK
+//! at the work cap 18–25 s (CCGD at a 1 µm step: 60,000 targets × 257
+//! iterations, or 155 × 100,000); Newton on 60,000 targets 0.8 s; preview
+//! control with a 58,401-sample plan and a 400 s horizon 2.0–2.4 s (its
+//! preview sum, O(samples × horizon), is bounded by samples² / 2); inverse
+//! dynamics and sizing of a 58,401-sample FORREST plan 2.1–3.0 s;
+//! `zmp-check` of 1,000,000 points against a 256-vertex polygon 2.0 s; F/T
+//! ZMP of 200,000 readings 1.0 s; the parallelogram gait of 60 steps at
+//! 59,460 samples (exact) 0.5 s.
 //!
 //! # Stopping
 //!
 //! A solve stops within about 50 ms of its token being set for any request
 //! these caps allow: every long loop polls the token once per sample or
-//! iteration, and the slowest step between two polls is one iteration (or
-//! the set-up) of the ZMP QP at [`MAX_ZMP_QP_SAMPLES`].
+//! iteration, and the longest stretch between two polls is the set-up of
+//! the ZMP QP at [`MAX_ZMP_QP_SAMPLES`]. Measured with
+//! `examples/cancel_latency.rs` (release, cancelled at 3–15 moments each):
+//! the ZMP QP at 2,401 samples waited at most 36–40 ms; serialising a
+//! 58,401-sample plan 27 ms; a 99,502-sample parallelogram turn 25 ms;
+//! CoM IK (CCGD or Newton, 60,000 targets) 6–20 ms, all of it the
+//! request's JSON parsing (not interrupted; at most the server's 2 MiB
+//! body); preview control, inverse dynamics, sizing, multibody ZMP, push
+//! bisection, zmp-check, F/T, the parallelogram gait and the ankle grid
+//! 0.1–9 ms.
 
 use super::problem::Problem;
 use crate::gait::joints::ComIkSettings;
@@ -62,24 +73,28 @@ pub const DEFAULT_MAX_BODY_BYTES: usize = 2 * 1024 * 1024;
 /// (13 + 16 = 29 units, 0.046 µs per unit) and 12.6 µs on a 253-link model
 /// (269 units, 0.047 µs per unit), CCGD at a 1 µm step, release build,
 /// single-threaded on the development machine. So the largest request
-/// allowed takes about 450 M × 0.047 µs ≈ 21 s there. The cap admits
-/// Newton's defaults (20 iterations) at the plan's sample cap on the
-/// presets (60,000 × 241 × 29 ≈ 419 M) and CCGD's (500 iterations) on
-/// 20,000 samples.
+/// allowed takes about 450 M × 0.047 µs ≈ 21 s there (measured 18–25 s on
+/// the shared machine: 60,000 targets × 257 iterations, or 155 × 100,000).
+/// The cap admits Newton's defaults (20 iterations) at the plan's sample
+/// cap on the presets (60,000 × 241 × 29 ≈ 419 M) and CCGD's (500
+/// iterations) on 20,000 samples.
 pub const MAX_COM_IK_WORK: u64 = 450_000_000;
 
 /// What the two legs' IK adds to a CoM IK evaluation, in links of FK
 /// (measured: see [`MAX_COM_IK_WORK`]).
 pub const COM_IK_LEG_LINKS: u64 = 16;
 
-/// Most samples of a plan with the `zmp_qp` generator (20 s at 5 ms). A
-/// cancel waits for Clarabel's set-up or one interior-point iteration,
-/// neither of which can be interrupted, and both grow with the samples:
-/// measured (release, the development machine) 38 ms set-up and 10 ms per
-/// iteration at 2,361 samples, 100 ms and 43 ms at 8,361, 306 ms and
-/// 139 ms at 20,361. At 4,000 samples the set-up takes about 50 ms, the
-/// bound every solve is held to ([`super::cancel`]).
-pub const MAX_ZMP_QP_SAMPLES: usize = 4_000;
+/// Most samples of a plan with the `zmp_qp` generator: 12.5 s at 5 ms (a
+/// 10-step walk with a second of standing at each end, 2,401 samples,
+/// fits). A cancel waits for Clarabel's set-up or one interior-point
+/// iteration, neither of which can be interrupted, and both grow with the
+/// samples. Measured (release, CPU time of the solving thread on the
+/// development machine): set-up 15–37 ms and iterations ≤ 13 ms at 1,961
+/// samples, 29–45 ms and ≤ 16 ms at 2,761–2,801, 41–59 ms and ≤ 25 ms at
+/// 3,961; a cancel at the worst moment of a 2,401-sample plan waited
+/// 36–40 ms. 2,500 keeps it within the ~50 ms every solve is held to
+/// ([`super::cancel`]); 4,000 and 3,000 did not, with room to spare.
+pub const MAX_ZMP_QP_SAMPLES: usize = 2_500;
 
 /// Most numbers one reply may hold: every value of every series (samples ×
 /// fields), checked before solving from the request's own sizes, so that

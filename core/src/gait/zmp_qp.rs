@@ -596,7 +596,10 @@ pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
         tol_gap_rel: params.tolerance,
         ..DefaultSettings::default()
     };
-    let solver = run_clarabel(&p_mat, &q, &a_mat, &con.b, &cones, settings, cancel)?;
+    let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &con.b, &cones, settings)
+        .map_err(|e| ZmpQpError::Setup(e.to_string()))?;
+    cancel.check()?;
+    solve_polling(&mut solver, cancel);
     let sol = &solver.solution;
     let report = SolverReport::of(sol);
     match sol.status {
@@ -631,22 +634,12 @@ pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
     Ok(ZmpQpSolution { trajectory, report })
 }
 
-/// Sets up and runs Clarabel with `cancel` polled once per iteration
-/// (its termination callback: status `CallbackTerminated`).
-fn run_clarabel(
-    p: &CscMatrix<f64>,
-    q: &[f64],
-    a: &CscMatrix<f64>,
-    b: &[f64],
-    cones: &[SupportedConeT<f64>],
-    settings: DefaultSettings<f64>,
-    cancel: &Cancel,
-) -> Result<DefaultSolver<f64>, ZmpQpError> {
-    let mut solver = DefaultSolver::new(p, q, a, b, cones, settings).map_err(|e| ZmpQpError::Setup(e.to_string()))?;
+/// Runs Clarabel with `cancel` polled once per iteration (its termination
+/// callback: status `CallbackTerminated`).
+fn solve_polling(solver: &mut DefaultSolver<f64>, cancel: &Cancel) {
     let token = cancel.clone();
     solver.set_termination_callback(move |_| token.is_cancelled());
     solver.solve();
-    Ok(solver)
 }
 
 #[cfg(test)]
@@ -870,10 +863,14 @@ mod tests {
         let p = CscMatrix::new_from_triplets(1, 1, vec![0], vec![0], vec![2.0]);
         let a = CscMatrix::new_from_triplets(1, 1, vec![0], vec![0], vec![-1.0]);
         let cones = [SupportedConeT::NonnegativeConeT(1)];
-        let settings = || DefaultSettings { verbose: false, ..DefaultSettings::default() };
-        let stopped = run_clarabel(&p, &[0.0], &a, &[-1.0], &cones, settings(), &cancelled).unwrap();
-        assert_eq!(stopped.solution.status, SolverStatus::CallbackTerminated);
-        let solved = run_clarabel(&p, &[0.0], &a, &[-1.0], &cones, settings(), &Cancel::new()).unwrap();
+        let run = |cancel: &Cancel| {
+            let settings = DefaultSettings { verbose: false, ..DefaultSettings::default() };
+            let mut solver = DefaultSolver::new(&p, &[0.0], &a, &[-1.0], &cones, settings).unwrap();
+            solve_polling(&mut solver, cancel);
+            solver
+        };
+        assert_eq!(run(&cancelled).solution.status, SolverStatus::CallbackTerminated);
+        let solved = run(&Cancel::new());
         assert_eq!(solved.solution.status, SolverStatus::Solved);
         assert!((solved.solution.x[0] - 1.0).abs() < 1e-7);
         let support = SupportSchedule { polygons: &w.polygons, polygon_of_sample: &w.support };
