@@ -131,7 +131,8 @@ pub fn reply_until<T: Serialize>(result: Result<T, Problem>, cancel: &Cancel) ->
 }
 
 /// How much JSON is written between two polls of the cancel token \[bytes\]:
-/// 1 MiB, well under a millisecond of serde_json's writing.
+/// 1 MiB, a few milliseconds of serde_json's writing (a 20 MB plan serialises in
+/// about 60 ms).
 pub const SERIALISE_POLL_BYTES: usize = 1 << 20;
 
 /// A `Vec` writer that fails once its token is set.
