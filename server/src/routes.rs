@@ -172,6 +172,13 @@ async fn ft_zmp(
             })
             .await;
     }
+    if query.as_deref().is_some_and(|q| !q.is_empty()) {
+        // The query string sets up a CSV upload only; a JSON body carries its own set-up.
+        return problem_response(api::Problem::invalid(
+            "",
+            "the query string applies to a text/csv body only; a JSON body carries its set-up in `setup`",
+        ));
+    }
     match JsonBody::check(&headers) {
         Ok(()) => solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::ft_zmp)).await,
         Err(r) => r,

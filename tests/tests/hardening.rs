@@ -580,6 +580,12 @@ fn f08_to_f10_shape_errors_are_422_at_the_field() {
             json!({"plan": {"robot": {"preset": "forrest"}, "walk": {"steps": 2, "step_length_m": 0.2, "step_width_m": 0.24, "single_support_s": 0.8, "double_support_s": 0.2}, "com_height_m": 0.7}, "gravity_mps2": 1e308}),
             "/gravity_mps2",
         ),
+        (
+            "a query string on a JSON F/T upload",
+            "/v1/stability/ft-zmp?threshold_n=abc",
+            json!({"readings": [{"left": {"force_n": [0, 0, 100], "torque_nm": [0, -2, 0]}}]}),
+            "",
+        ),
     ] {
         let a = server.post(path, &body);
         a.problem(422, what);
