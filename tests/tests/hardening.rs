@@ -161,12 +161,22 @@ impl Answer {
 
 /// Writes `request` on a new connection and reads the answer (the body by
 /// `Content-Length`, or to the end); `None` when the connection is closed
-/// with no answer. Reads time out after 60 s.
+/// with no answer. Reads time out after 60 s. The request is written from
+/// a second thread while this one reads: a server that refuses a body
+/// answers before reading it all and closes, and a write that then fails
+/// must not hide the answer.
 fn send(addr: &str, request: &[u8]) -> Option<Answer> {
     let mut s = TcpStream::connect(addr).ok()?;
     s.set_read_timeout(Some(Duration::from_secs(60))).ok()?;
-    s.write_all(request).ok()?;
-    read_answer(&mut s)
+    let mut writer = s.try_clone().ok()?;
+    let request = request.to_vec();
+    let sender = thread::spawn(move || {
+        let _ = writer.write_all(&request);
+    });
+    let answer = read_answer(&mut s);
+    let _ = s.shutdown(std::net::Shutdown::Both);
+    let _ = sender.join();
+    answer
 }
 
 fn read_answer(s: &mut TcpStream) -> Option<Answer> {
