@@ -1,6 +1,17 @@
-//! The server-wide memory budget for replies in flight (issue 10's unread
-//! replies: 32 clients that never read a 69 MB answer held 2.4 GB).
+//! The server-wide memory budgets: for solves in flight ([`SolveBudget`]),
+//! and for replies in flight ([`ReplyBudget`]).
 //!
+//! A solve reserves its estimated peak memory (`core::api::memory`, from
+//! the parsed request, before anything is solved) from the solve budget,
+//! waiting in its slot, first come first served, until its share is free;
+//! it holds the share until it returns. So the memory of solves in flight
+//! is bounded by the budget, not by the number of slots (one 58,400-sample
+//! ZMP QP peaked at 620 MB before its cap). A solve whose estimate exceeds
+//! the whole budget gets 422 at the field that sets its size; one whose
+//! share does not free up by its deadline gets 503.
+//!
+//! Replies (32 clients that never read a 69 MB answer held 2.4 GB before
+//! the reply budget):
 //! A solve's reply is admitted only when its body fits in what remains of
 //! the budget; it holds that share until the body is dropped — written to
 //! the socket, or abandoned with its connection when the write stalls past
@@ -12,18 +23,84 @@
 //! the budget, so one reply always fits in an empty budget.
 
 use axum::body::{Body, Bytes};
+use gaitlab_core::api::{Cancel, Refused, SolveMemory};
 use http_body::{Frame, SizeHint};
 use std::convert::Infallible;
 use std::pin::Pin;
-use std::sync::Arc;
+use std::sync::{Arc, Mutex, PoisonError};
 use std::task::{Context, Poll};
+use std::time::Duration;
 use tokio::sync::{OwnedSemaphorePermit, Semaphore};
 use tokio::time::Instant;
 
 /// Slice of a reply handed to hyper at a time \[bytes\].
 const SLICE_BYTES: usize = 64 * 1024;
 
-/// The budget, in KiB permits.
+/// How often a solve waiting for its memory looks at its cancel token.
+const CANCEL_POLL: Duration = Duration::from_millis(5);
+
+/// The budget for solves in flight, in KiB permits.
+#[derive(Clone)]
+pub struct SolveBudget {
+    kib: Arc<Semaphore>,
+    total_kib: u32,
+}
+
+impl SolveBudget {
+    /// A budget of `bytes` for the solves in flight.
+    pub fn new(bytes: usize) -> SolveBudget {
+        let total_kib = kib_of(bytes);
+        SolveBudget { kib: Arc::new(Semaphore::new(total_kib as usize)), total_kib }
+    }
+
+    /// A request's account: what its solve reserves, held until dropped.
+    pub fn share(&self) -> SolveShare {
+        SolveShare { budget: self.clone(), held: Mutex::default() }
+    }
+
+    /// KiB free now.
+    #[cfg(test)]
+    pub fn free_kib(&self) -> usize {
+        self.kib.available_permits()
+    }
+}
+
+/// One request's reservations from the [`SolveBudget`]; released when
+/// dropped (when its solve has returned).
+pub struct SolveShare {
+    budget: SolveBudget,
+    held: Mutex<Vec<OwnedSemaphorePermit>>,
+}
+
+impl SolveMemory for SolveShare {
+    /// Waits for `bytes` of the budget, in arrival order, looking at
+    /// `cancel` every 5 ms. Called on the solve's blocking thread (within
+    /// the server's Tokio runtime).
+    fn reserve(&self, bytes: u64, cancel: &Cancel) -> Result<(), Refused> {
+        let kib = u32::try_from(bytes.div_ceil(1024)).unwrap_or(u32::MAX);
+        if kib > self.budget.total_kib {
+            return Err(Refused::OverBudget(u64::from(self.budget.total_kib) * 1024));
+        }
+        let acquire = self.budget.kib.clone().acquire_many_owned(kib.max(1));
+        let permit = tokio::runtime::Handle::current().block_on(async {
+            tokio::pin!(acquire);
+            loop {
+                tokio::select! {
+                    permit = &mut acquire => return permit.map_err(|_| Refused::Cancelled),
+                    () = tokio::time::sleep(CANCEL_POLL) => if cancel.is_cancelled() { return Err(Refused::Cancelled) },
+                }
+            }
+        })?;
+        self.held.lock().unwrap_or_else(PoisonError::into_inner).push(permit);
+        Ok(())
+    }
+}
+
+fn kib_of(bytes: usize) -> u32 {
+    u32::try_from((bytes / 1024).max(1)).unwrap_or(u32::MAX >> 4)
+}
+
+/// The budget for replies in flight, in KiB permits.
 #[derive(Clone)]
 pub struct ReplyBudget {
     kib: Arc<Semaphore>,
@@ -33,7 +110,7 @@ pub struct ReplyBudget {
 impl ReplyBudget {
     /// A budget of `bytes` for reply bodies in flight.
     pub fn new(bytes: usize) -> ReplyBudget {
-        let total_kib = u32::try_from((bytes / 1024).max(1)).unwrap_or(u32::MAX >> 4);
+        let total_kib = kib_of(bytes);
         ReplyBudget { kib: Arc::new(Semaphore::new(total_kib as usize)), total_kib }
     }
 

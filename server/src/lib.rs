@@ -56,6 +56,10 @@ pub struct Config {
     pub write_timeout: Duration,
     /// Most open connections; more are answered 503 and closed.
     pub max_connections: usize,
+    /// Memory for solves in flight \[bytes\]: each reserves its estimated
+    /// peak before it starts, waiting in its slot for room (503 at its
+    /// deadline; 422 when over the whole budget).
+    pub solve_memory_bytes: usize,
     /// Memory for reply bodies in flight \[bytes\]: a finished solve's
     /// reply waits in its slot for room (503 at its deadline).
     pub reply_budget_bytes: usize,
@@ -75,6 +79,7 @@ impl Default for Config {
             body_timeout: Duration::from_secs(10),
             write_timeout: Duration::from_secs(10),
             max_connections: 512,
+            solve_memory_bytes: 1024 * 1024 * 1024,
             reply_budget_bytes: 512 * 1024 * 1024,
             shutdown_grace: Duration::from_secs(10),
         }
@@ -89,7 +94,12 @@ pub fn app(config: &Config) -> Router {
 
 /// [`app`] and the solver pool its routes share (for cancelling at shutdown).
 pub(crate) fn app_with_solver(config: &Config) -> (Router, Solver) {
-    let solver = Solver::new(config.max_concurrent_solves, config.solve_timeout, config.reply_budget_bytes);
+    let solver = Solver::new(
+        config.max_concurrent_solves,
+        config.solve_timeout,
+        config.solve_memory_bytes,
+        config.reply_budget_bytes,
+    );
     let (api, spec) = routes::router(solver.clone()).split_for_parts();
     let spec = spec::finish(spec, config);
     // The Swagger UI must not send the spec to an online validator.

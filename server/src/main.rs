@@ -40,6 +40,9 @@ struct Cli {
     /// Most open connections (keep it below the process's file-descriptor limit); more get 503.
     #[arg(long, env = "GAITLAB_MAX_CONNECTIONS", default_value_t = 512)]
     max_connections: usize,
+    /// Memory for solves in flight, in MiB; each reserves its estimated peak before it starts.
+    #[arg(long, env = "GAITLAB_SOLVE_MEMORY_MB", default_value_t = 1024)]
+    solve_memory_mb: usize,
     /// Memory for reply bodies in flight, in MiB; a reply waits for room (503 at its deadline).
     #[arg(long, env = "GAITLAB_REPLY_BUDGET_MB", default_value_t = 512)]
     reply_budget_mb: usize,
@@ -77,6 +80,7 @@ async fn main() -> std::io::Result<()> {
         body_timeout: Duration::from_millis(cli.body_timeout_ms),
         write_timeout: Duration::from_millis(cli.write_timeout_ms),
         max_connections: cli.max_connections,
+        solve_memory_bytes: cli.solve_memory_mb.saturating_mul(1 << 20),
         reply_budget_bytes: cli.reply_budget_mb.saturating_mul(1 << 20),
         shutdown_grace: Duration::from_millis(cli.shutdown_grace_ms),
     };

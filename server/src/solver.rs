@@ -9,7 +9,7 @@
 //! sets every registered token (the server's shutdown, after its grace
 //! period), and a request whose client goes away cancels its own.
 
-use crate::budget::ReplyBudget;
+use crate::budget::{ReplyBudget, SolveBudget};
 use crate::{problem_response, reply_response};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
@@ -30,12 +30,14 @@ const CANCEL_GRACE: Duration = Duration::from_secs(2);
 /// lane for the operations whose work is small by their caps (URDF import,
 /// forward kinematics, static checks, F/T ZMP, drive curves, the
 /// parallelogram's configuration and forward kinematics), so that heavy
-/// solves cannot starve them; and the memory budget of replies in flight.
+/// solves cannot starve them; and the memory budgets of solves and of
+/// replies in flight.
 #[derive(Clone)]
 pub struct Solver {
     permits: Arc<Semaphore>,
     light: Arc<Semaphore>,
     budget: ReplyBudget,
+    memory: SolveBudget,
     timeout: Duration,
     live: Arc<Live>,
 }
@@ -106,21 +108,23 @@ impl Clock for WallClock {
 }
 
 impl Solver {
-    /// A pool of `slots` concurrent solves, each allowed `timeout` from
-    /// arrival (queueing included).
-    /// `slots` for each lane, and `reply_budget` bytes for replies in flight.
-    pub fn new(slots: usize, timeout: Duration, reply_budget: usize) -> Solver {
+    /// `slots` concurrent solves in each lane, each allowed `timeout` from
+    /// arrival (queueing included); `solve_memory` bytes for the solves in
+    /// flight and `reply_budget` bytes for replies in flight.
+    pub fn new(slots: usize, timeout: Duration, solve_memory: usize, reply_budget: usize) -> Solver {
         Solver {
             permits: Arc::new(Semaphore::new(slots.max(1))),
             light: Arc::new(Semaphore::new(slots.max(1))),
             budget: ReplyBudget::new(reply_budget),
+            memory: SolveBudget::new(solve_memory),
             timeout,
             live: Arc::default(),
         }
     }
 
     /// Runs `solve` on a blocking thread once a slot is free, with a
-    /// [`Ctx`] of a wall clock and the request's token. A request that
+    /// [`Ctx`] of a wall clock, the request's token and its share of the
+    /// solve memory budget (waited for in the slot). A request that
     /// cannot get a slot in time gets 503 `overloaded`; one whose solve runs
     /// past the deadline has its token set, and gets 503 `solve_timeout`
     /// once the solve has returned (within about 50 ms) and freed its slot.
@@ -146,10 +150,13 @@ impl Solver {
             return retry_later(self.stopped(secs));
         }
         let mut guard = CancelOnDrop(Some(cancel.clone()));
+        let share = self.memory.share();
         let mut task = tokio::task::spawn_blocking(move || {
             let registration = registration;
             let clock = WallClock(std::time::Instant::now());
-            (solve(&Ctx::new(&clock, &registration.cancel)), permit)
+            let reply = solve(&Ctx::new(&clock, &registration.cancel).with_memory(&share));
+            drop(share);
+            (reply, permit)
         });
         let response = match timeout_at(deadline, &mut task).await {
             Ok(Ok((reply, _))) if is_cancelled(&reply) => retry_later(self.stopped(secs)),
@@ -253,6 +260,7 @@ fn retry_later(problem: Problem) -> Response {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use gaitlab_core::api::memory::{self, REPLY_BYTES_PER_VALUE, Work};
     use gaitlab_core::api::reply;
 
     /// A solve that spins until its token is set, as core's loops do.
@@ -265,7 +273,7 @@ mod tests {
 
     #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
     async fn the_deadline_cancels_the_solve_and_frees_its_slot_before_answering() {
-        let solver = Solver::new(1, Duration::from_millis(100), 1 << 20);
+        let solver = Solver::new(1, Duration::from_millis(100), 1 << 20, 1 << 20);
         let started = Instant::now();
         let r = solver.run(Lane::Heavy, spin).await;
         let took = started.elapsed();
@@ -279,9 +287,89 @@ mod tests {
         assert_eq!(ok.status(), 200);
     }
 
+    /// Reply numbers whose estimate is `mb` MiB.
+    fn values(mb: u64) -> usize {
+        (((mb << 20) - memory::FIXED_BYTES) / REPLY_BYTES_PER_VALUE) as usize
+    }
+
+    /// A solve that reserves `mb` MiB through core's admission, then holds
+    /// it for 100 ms, counting how many such solves hold memory at once.
+    fn hold(mb: u64, inside: Arc<AtomicU64>, most: Arc<AtomicU64>) -> impl FnOnce(&Ctx) -> Reply + Send + 'static {
+        move |ctx| {
+            let admitted = memory::admit(ctx, values(mb), 0, Work::Series, "/x", "give fewer");
+            if admitted.is_ok() {
+                most.fetch_max(inside.fetch_add(1, Ordering::SeqCst) + 1, Ordering::SeqCst);
+                std::thread::sleep(Duration::from_millis(100));
+                inside.fetch_sub(1, Ordering::SeqCst);
+            }
+            reply(admitted.map(|()| 1))
+        }
+    }
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn solves_wait_for_their_memory_and_one_over_the_budget_is_a_422() {
+        // Two slots, 10 MiB: two 6 MiB solves cannot hold memory together.
+        let solver = Solver::new(2, Duration::from_secs(5), 10 << 20, 1 << 20);
+        let (inside, most) = (Arc::new(AtomicU64::new(0)), Arc::new(AtomicU64::new(0)));
+        let runs: Vec<_> = (0..2)
+            .map(|_| {
+                let (s, i, m) = (solver.clone(), inside.clone(), most.clone());
+                tokio::spawn(async move { s.run(Lane::Heavy, hold(6, i, m)).await })
+            })
+            .collect();
+        for r in runs {
+            assert_eq!(r.await.expect("joins").status(), 200);
+        }
+        assert_eq!(most.load(Ordering::SeqCst), 1);
+        // Two 4 MiB solves fit together.
+        most.store(0, Ordering::SeqCst);
+        let (a, b) = (solver.clone(), solver.clone());
+        let (i, m) = (inside.clone(), most.clone());
+        let first = tokio::spawn(async move { a.run(Lane::Heavy, hold(4, i, m)).await });
+        let second = b.run(Lane::Heavy, hold(4, inside.clone(), most.clone())).await;
+        assert_eq!((first.await.expect("joins").status().as_u16(), second.status().as_u16()), (200, 200));
+        assert_eq!(most.load(Ordering::SeqCst), 2);
+        // 11 MiB never fits: 422 at the field, nothing held after.
+        let over = solver.run(Lane::Heavy, hold(11, inside.clone(), most.clone())).await;
+        assert_eq!(over.status(), 422);
+        assert_eq!(solver.memory.free_kib(), 10 * 1024);
+    }
+
+    #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
+    async fn a_solve_waiting_for_memory_past_its_deadline_gets_503_and_holds_nothing() {
+        let solver = Solver::new(2, Duration::from_millis(300), 10 << 20, 1 << 20);
+        // The first holds 8 MiB until released; the second needs 8 MiB and
+        // waits for them past its deadline.
+        let release = Arc::new(AtomicBool::new(false));
+        let (s, r) = (solver.clone(), release.clone());
+        let hog = tokio::spawn(async move {
+            s.run(Lane::Heavy, move |ctx| {
+                let admitted = memory::admit(ctx, values(8), 0, Work::Series, "/x", "");
+                while !r.load(Ordering::SeqCst) {
+                    std::thread::sleep(Duration::from_millis(1));
+                }
+                reply(admitted.map(|()| 1))
+            })
+            .await
+        });
+        while solver.memory.free_kib() > 2 * 1024 {
+            tokio::time::sleep(Duration::from_millis(1)).await;
+        }
+        let started = Instant::now();
+        let (inside, most) = (Arc::new(AtomicU64::new(0)), Arc::new(AtomicU64::new(0)));
+        let late = solver.run(Lane::Heavy, hold(8, inside, most.clone())).await;
+        let took = started.elapsed();
+        assert_eq!(late.status(), 503);
+        assert!(took >= Duration::from_millis(300) && took < Duration::from_millis(400), "{took:?}");
+        assert_eq!(most.load(Ordering::SeqCst), 0, "it never held its memory");
+        release.store(true, Ordering::SeqCst);
+        assert_eq!(hog.await.expect("joins").status(), 503);
+        assert_eq!(solver.memory.free_kib(), 10 * 1024);
+    }
+
     #[tokio::test(flavor = "multi_thread", worker_threads = 2)]
     async fn cancel_all_stops_running_and_queued_solves() {
-        let solver = Solver::new(1, Duration::from_secs(60), 1 << 20);
+        let solver = Solver::new(1, Duration::from_secs(60), 1 << 20, 1 << 20);
         let (a, b) = (solver.clone(), solver.clone());
         let running = tokio::spawn(async move { a.run(Lane::Heavy, spin).await });
         let queued = tokio::spawn(async move { b.run(Lane::Heavy, spin).await });

@@ -38,8 +38,13 @@ struct ApiDoc;
 /// The spec of the server with default settings (what `openapi/openapi.json` holds).
 pub fn openapi() -> OpenApi {
     let config = Config::default();
-    let (_, spec) =
-        routes::router(crate::Solver::new(1, config.solve_timeout, config.reply_budget_bytes)).split_for_parts();
+    let (_, spec) = routes::router(crate::Solver::new(
+        1,
+        config.solve_timeout,
+        config.solve_memory_bytes,
+        config.reply_budget_bytes,
+    ))
+    .split_for_parts();
     finish(spec, &config)
 }
 
@@ -81,7 +86,11 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          {idle} s, and an idle keep-alive connection is closed after as long (`--idle-timeout-ms`); its body \
          within {body_s} s (408; `--body-timeout-ms`); a reply whose write makes no progress for {write} s is \
          dropped with its connection (`--write-timeout-ms`); at most {conns} connections are open at once, \
-         more get 503 `overloaded` and are closed (`--max-connections`). Replies in flight share {budget} MiB \
+         more get 503 `overloaded` and are closed (`--max-connections`). Solves in flight share {memory} MiB \
+         (`--solve-memory-mb`): each reserves its estimated peak memory (from the request's samples, its work \
+         per sample and its reply's numbers) before it starts, waits in its slot for room and gets 503 \
+         `solve_timeout` at its deadline; one estimated over the whole budget gets 422 naming the field to \
+         shrink. Replies in flight share {budget} MiB \
          (`--reply-budget-mb`): a reply waits for room and gets 503 `overloaded` at its deadline. Cheap \
          operations (URDF import, forward kinematics, static checks, F/T ZMP, drive curves, the parallelogram's \
          configuration and forward kinematics) have solve slots of their own. Every error, the HTTP layer's own \
@@ -93,6 +102,7 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
         write = config.write_timeout.as_secs_f64(),
         conns = config.max_connections,
         budget = config.reply_budget_bytes >> 20,
+        memory = config.solve_memory_bytes >> 20,
         newton = NewtonConfig::default().max_halvings + 2,
     ));
     for (path, item) in doc.paths.paths.iter_mut() {

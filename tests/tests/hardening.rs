@@ -75,13 +75,21 @@ impl Server {
 
     /// Resident memory \[bytes\] from `/proc/PID/status` (`VmRSS`).
     fn rss(&self) -> u64 {
+        self.status_kb("VmRSS:") * 1024
+    }
+
+    /// The peak of [`Server::rss`] so far (`VmHWM`) \[bytes\].
+    fn peak_rss(&self) -> u64 {
+        self.status_kb("VmHWM:") * 1024
+    }
+
+    fn status_kb(&self, field: &str) -> u64 {
         let status = std::fs::read_to_string(format!("/proc/{}/status", self.pid())).unwrap();
-        let kb: u64 = status
+        status
             .lines()
-            .find_map(|l| l.strip_prefix("VmRSS:"))
+            .find_map(|l| l.strip_prefix(field))
             .and_then(|v| v.trim().trim_end_matches("kB").trim().parse().ok())
-            .unwrap();
-        kb * 1024
+            .unwrap()
     }
 
     /// User + system CPU time so far \[s\], from `/proc/PID/stat`.
@@ -419,6 +427,42 @@ fn f03_replies_are_bounded_and_unread_replies_are_dropped() {
     let bound = before + (64 << 20) + 4 * size as u64 + 100_000_000;
     assert!(peak < bound, "peak RSS {} MB over the bound of {} MB", peak >> 20, bound >> 20);
     drop(idle);
+}
+
+/// 3. One 58,400-sample ZMP QP peaked at ~620 MB, and peak memory grew
+///    with the number of solve slots: solves now reserve their estimated
+///    memory from the server's budget before they start.
+#[test]
+fn f03_solves_in_flight_stay_within_the_solve_memory_budget() {
+    // Four 10-step ZMP QP plans at once (each estimated at 35 MB, measured
+    // at 26 MB of heap: core/tests/solve_memory.rs), on four slots.
+    let qp = json!({"robot": {"preset": "forrest"}, "com_height_m": 0.7, "generator": {"type": "zmp_qp"},
+        "walk": {"steps": 10, "step_length_m": 0.2, "step_width_m": 0.24, "single_support_s": 0.8, "double_support_s": 0.2}});
+    let four_at_once = |flags: &[&str]| {
+        let server =
+            Server::start(&[&["--max-concurrent-solves", "4", "--solve-timeout-ms", "30000"], flags].concat(), None);
+        let before = server.peak_rss();
+        let answers: Vec<u16> = thread::scope(|s| {
+            let runs: Vec<_> = (0..4).map(|_| s.spawn(|| server.post("/v1/gait/plan", &qp).status)).collect();
+            runs.into_iter().map(|r| r.join().unwrap()).collect()
+        });
+        assert_eq!(answers, [200; 4], "{flags:?}");
+        (before, server.peak_rss())
+    };
+    let (before, budgeted) = four_at_once(&["--solve-memory-mb", "40"]);
+    let (_, unbudgeted) = four_at_once(&[]);
+    println!(
+        "four ZMP QPs at once: peak RSS {:.0} MB with a 40 MiB solve budget (one at a time), {:.0} MB with the \
+         default 1 GiB (all four together); {:.0} MB at start",
+        budgeted as f64 / 1e6,
+        unbudgeted as f64 / 1e6,
+        before as f64 / 1e6
+    );
+    // Bound: the budget, the four replies (0.8 MB each, twice while they
+    // are written) and 20 MB for the allocator's slack; four solves
+    // together need about 100 MB.
+    let bound = before + (40 << 20) + 8 * 800_000 + 20_000_000;
+    assert!(budgeted < bound, "peak RSS {} MB over the bound of {} MB", budgeted >> 20, bound >> 20);
 }
 
 /// 4. Slowloris connections were never closed; at the fd limit, accept

@@ -4,6 +4,7 @@
 use super::cancel::cancelled;
 use super::gait::{GaitPlanRequest, per_sample_reply, solve_request};
 use super::kinematics::{finite_origin, joint_vector};
+use super::memory::Work;
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
 use super::{Ctx, Warning};
@@ -384,7 +385,8 @@ pub fn push_test(req: PushRequest, ctx: &Ctx) -> Result<PushResponse, Problem> {
     let settle = if settle.is_finite() && settle >= 0.0 { settle as usize } else { 0 };
     let per_sample = |_: &crate::model::Model| PUSH_FIELDS_PER_SAMPLE;
     let reply = per_sample_reply(&req.plan, &per_sample, settle.saturating_mul(PUSH_FIELDS_PER_SAMPLE));
-    let (model, settings, solved) = solve_request(&req.plan, None, &reply, ctx.cancel).map_err(|p| p.under("/plan"))?;
+    let (model, settings, solved) =
+        solve_request(&req.plan, None, &|_| Work::Plan, &reply, ctx).map_err(|p| p.under("/plan"))?;
     let omega = solved.omega;
     let plan = PushPlan::from_pattern(&solved.pattern, omega).map_err(push_problem)?;
     let mut controller = PushController::new(omega, req.mass_kg.unwrap_or(model.total_mass()));

@@ -4,7 +4,8 @@
 use super::cancel::cancelled;
 use super::gait::{ComIkIn, ComIkMethodIn};
 use super::kinematics::finite_origin;
-use super::limits::{MAX_OUTPUT_VALUES, check_com_ik_work, check_output, output_values};
+use super::limits::{MAX_OUTPUT_VALUES, admit_output, check_com_ik_work, output_values};
+use super::memory::Work;
 use super::model::{Origin, RobotRef};
 use super::problem::{Problem, ProblemKind};
 use super::{Ctx, Warning};
@@ -99,8 +100,11 @@ pub fn com_ik(req: ComIkRequest, ctx: &Ctx) -> Result<ComIkResponse, Problem> {
     }
     check_com_ik_work(n, &settings, &model, "/ik", "/com_m", "CoM targets")?;
     let per = model.nq() + FIELDS_PER_TARGET;
-    check_output(
+    admit_output(
+        ctx,
         output_values(n, per, model.nq()),
+        n,
+        Work::Series,
         "/com_m",
         &format!("{n} targets × {per} numbers: give at most {} targets", MAX_OUTPUT_VALUES / per),
     )?;

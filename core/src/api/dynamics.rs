@@ -213,7 +213,7 @@ pub fn inverse_dynamics(req: InverseDynamicsRequest, ctx: &Ctx) -> Result<Invers
     let g = gravity(req.gravity_mps2)?;
     let params = req.contact.unwrap_or_default().params("/contact")?;
     let per_sample = |model: &Model| model.nq() + DYNAMICS_FIELDS_PER_SAMPLE;
-    let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref(), &per_sample, ctx.cancel)?;
+    let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref(), &per_sample, ctx)?;
     let d = solve_dynamics(&m, &params, g, ctx.cancel)?;
     let model = &m.model;
     let nq = d.nq;

@@ -5,7 +5,8 @@
 use super::Ctx;
 use super::cancel::{Cancel, Cancelled};
 use super::kinematics::finite_origin;
-use super::limits::{MAX_OUTPUT_VALUES, check_output, output_values};
+use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
+use super::memory::Work;
 use super::model::Origin;
 use super::problem::{Problem, ProblemKind};
 use crate::model::Side;
@@ -180,10 +181,13 @@ fn ft_fields_per_sample(mu: bool) -> usize {
 }
 
 /// Checks the reply of `n` samples against the output cap.
-fn check_ft_output(n: usize, mu: bool, at: &str) -> Result<(), Problem> {
+fn check_ft_output(ctx: &Ctx, n: usize, mu: bool, at: &str) -> Result<(), Problem> {
     let per = ft_fields_per_sample(mu);
-    check_output(
+    admit_output(
+        ctx,
         output_values(n, per, 0),
+        n,
+        Work::Series,
         at,
         &format!("{n} samples × {per} numbers: give at most {} samples", MAX_OUTPUT_VALUES / per),
     )
@@ -204,7 +208,7 @@ pub fn ft_zmp(req: FtZmpRequest, ctx: &Ctx) -> Result<FtZmpResponse, Problem> {
     if n == 0 || n > MAX_FT_SAMPLES {
         return Err(Problem::invalid("/readings", format!("{n} samples; give 1 to {MAX_FT_SAMPLES}")));
     }
-    check_ft_output(n, setup.mu.is_some(), "/readings")?;
+    check_ft_output(ctx, n, setup.mu.is_some(), "/readings")?;
     let soles = [iso(&setup.left_sole, "/setup/left_sole")?, iso(&setup.right_sole, "/setup/right_sole")?];
     let mut readings = Vec::with_capacity(n);
     for (k, r) in req.readings.iter().enumerate() {
@@ -489,7 +493,7 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpRespo
         }
         setup.dt_s = dt;
     }
-    check_ft_output(readings.len(), setup.mu.is_some(), "")?;
+    check_ft_output(ctx, readings.len(), setup.mu.is_some(), "")?;
     let mut out = compute(&setup, &readings, "", ctx.cancel)?;
     if !times.is_empty() {
         out.t_s = times;

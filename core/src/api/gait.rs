@@ -2,9 +2,10 @@
 //! generator → the walking pattern, its diagnostics and, on request, the
 //! joint trajectories; as JSON or as CSV (one row per sample).
 
-use super::cancel::{Cancel, cancelled};
+use super::cancel::cancelled;
 use super::json;
 use super::limits::{MAX_ZMP_QP_SAMPLES, check_com_ik_work, check_output, output_values};
+use super::memory::{self, Work};
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
 use super::{Ctx, Warning};
@@ -761,8 +762,14 @@ fn phase_fields(model: &Model) -> usize {
 }
 
 /// Checks the reply of `req` (with joint trajectories when `joints`)
-/// against [`super::limits::MAX_OUTPUT_VALUES`] before anything is solved.
-fn check_plan_output(req: &GaitPlanRequest, plan: &FootstepPlan, model: &Model, joints: bool) -> Result<(), Problem> {
+/// against [`super::limits::MAX_OUTPUT_VALUES`] before anything is solved;
+/// the numbers it holds.
+fn check_plan_output(
+    req: &GaitPlanRequest,
+    plan: &FootstepPlan,
+    model: &Model,
+    joints: bool,
+) -> Result<usize, Problem> {
     let samples = plan_samples(plan.end, req.dt_s);
     let per_sample = PLAN_FIELDS_PER_SAMPLE + if joints { joint_fields_per_sample(model) } else { 0 };
     let phases = 2 * plan.steps.len() + 1;
@@ -870,20 +877,24 @@ fn gait_problem(e: GaitError, req: &GaitPlanRequest) -> Problem {
 }
 
 /// A check of a reply's size against [`super::limits::MAX_OUTPUT_VALUES`],
-/// given the model, the footstep plan and its number of samples; its
-/// problem's pointers are relative to the gait request.
-pub(crate) type ReplyCheck<'a> = &'a dyn Fn(&Model, &FootstepPlan, usize) -> Result<(), Problem>;
+/// given the model, the footstep plan and its number of samples, returning
+/// the numbers the reply holds; its problem's pointers are relative to the
+/// gait request.
+pub(crate) type ReplyCheck<'a> = &'a dyn Fn(&Model, &FootstepPlan, usize) -> Result<usize, Problem>;
 
 /// The model, settings and solved pattern of a gait request (without
 /// joint trajectories). Before solving it checks the caps: the CoM IK work
 /// of `ik` (the settings of the joint trajectory the caller will compute,
 /// and the pointer of their field), and the caller's reply size
-/// (`reply`). Polls `cancel`.
+/// (`reply`); then it reserves the memory of the whole operation from
+/// `ctx`: the reply and `work` at every sample (or the ZMP QP's, when that
+/// is the generator). Polls `ctx.cancel`.
 pub(crate) fn solve_request(
     req: &GaitPlanRequest,
     ik: Option<(&ComIkSettings, &str)>,
+    work: &dyn Fn(&Model) -> Work,
     reply: ReplyCheck,
-    cancel: &Cancel,
+    ctx: &Ctx,
 ) -> Result<(Cow<'static, Model>, GaitSettings, SolvedGait), Problem> {
     let model = req.robot.resolve("/robot")?;
     let (plan, settings) = prepare(req)?;
@@ -891,8 +902,10 @@ pub(crate) fn solve_request(
     if let Some((ik, at)) = ik {
         check_com_ik_work(samples, ik, &model, at, samples_pointer(req), "samples")?;
     }
-    reply(&model, &plan, samples)?;
-    let solved = solve(&model, &plan, &settings, cancel).map_err(|e| gait_problem(e, req))?;
+    let values = reply(&model, &plan, samples)?;
+    let work = if matches!(req.generator, GeneratorIn::ZmpQp { .. }) { Work::ZmpQp } else { work(&model) };
+    memory::admit(ctx, values, samples, work, samples_pointer(req), "plan fewer steps or increase dt_s")?;
+    let solved = solve(&model, &plan, &settings, ctx.cancel).map_err(|e| gait_problem(e, req))?;
     Ok((model, settings, solved))
 }
 
@@ -902,7 +915,7 @@ pub(crate) fn per_sample_reply<'a>(
     req: &'a GaitPlanRequest,
     per_sample: &'a dyn Fn(&Model) -> usize,
     fixed: usize,
-) -> impl Fn(&Model, &FootstepPlan, usize) -> Result<(), Problem> + 'a {
+) -> impl Fn(&Model, &FootstepPlan, usize) -> Result<usize, Problem> + 'a {
     move |model, _, samples| {
         let per = per_sample(model).max(1);
         check_output(
@@ -922,7 +935,8 @@ pub fn gait_plan(req: GaitPlanRequest, ctx: &Ctx) -> Result<GaitPlanResponse, Pr
     let ik = req.com_ik.map(|c| c.settings("/com_ik").map(|s| (c.method, s))).transpose()?;
     let with_joints = ik.is_some();
     let reply = |model: &Model, plan: &FootstepPlan, _: usize| check_plan_output(&req, plan, model, with_joints);
-    let (model, settings, solved) = solve_request(&req, ik.as_ref().map(|(_, s)| (s, "/com_ik")), &reply, ctx.cancel)?;
+    let work = |model: &Model| if with_joints { Work::Joints { nq: model.nq() } } else { Work::Plan };
+    let (model, settings, solved) = solve_request(&req, ik.as_ref().map(|(_, s)| (s, "/com_ik")), &work, &reply, ctx)?;
     let joints = match ik {
         Some((method, s)) => {
             let traj =

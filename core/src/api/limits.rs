@@ -48,6 +48,8 @@
 //! bisection, zmp-check, F/T, the parallelogram gait and the ankle grid
 //! 0.1–9 ms.
 
+use super::Ctx;
+use super::memory::{self, Work};
 use super::problem::Problem;
 use crate::gait::joints::ComIkSettings;
 use crate::model::Model;
@@ -256,10 +258,10 @@ pub fn check_com_ik_work(
 
 /// Checks [`MAX_OUTPUT_VALUES`]: `values` numbers in the reply, the
 /// problem pointing at `at`, the field to shrink; `how` says how (a
-/// clause: "plan fewer steps or a larger dt_s").
-pub fn check_output(values: usize, at: &str, how: &str) -> Result<(), Problem> {
+/// clause: "plan fewer steps or a larger dt_s"). Returns `values`.
+pub fn check_output(values: usize, at: &str, how: &str) -> Result<usize, Problem> {
     if values <= MAX_OUTPUT_VALUES {
-        return Ok(());
+        return Ok(values);
     }
     Err(Problem::invalid(
         at,
@@ -268,6 +270,13 @@ pub fn check_output(values: usize, at: &str, how: &str) -> Result<(), Problem> {
              per reply; {how}"
         ),
     ))
+}
+
+/// [`check_output`], then the solve's memory reserved from `ctx`
+/// ([`memory::admit`]): `samples` samples of `work`.
+pub fn admit_output(ctx: &Ctx, values: usize, samples: usize, work: Work, at: &str, how: &str) -> Result<(), Problem> {
+    check_output(values, at, how)?;
+    memory::admit(ctx, values, samples, work, at, how)
 }
 
 /// `samples × per_sample + fixed`, saturating: the numbers in a reply of

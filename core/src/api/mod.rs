@@ -42,6 +42,7 @@ pub mod gait;
 pub mod json;
 pub mod kinematics;
 pub mod limits;
+pub mod memory;
 pub mod model;
 pub mod motion;
 pub mod parallelogram;
@@ -61,6 +62,7 @@ pub use ft_zmp::{FtCsvQuery, FtZmpRequest, FtZmpResponse, ft_zmp, ft_zmp_csv};
 pub use gait::{GaitPlanRequest, GaitPlanResponse, gait_plan, gait_plan_csv};
 pub use json::{Reply, call, call_csv, parse, reply};
 pub use kinematics::{ForwardKinematicsRequest, ForwardKinematicsResponse, forward_kinematics};
+pub use memory::{Refused, SolveMemory, Unlimited};
 pub use problem::{FieldError, Problem, ProblemKind};
 pub use robots::{RobotList, RobotSummary, get_robot, list_robots};
 pub use sizing::{SizingRequest, SizingResponse, size_actuators};
@@ -125,20 +127,29 @@ pub struct Ctx<'a> {
     /// Polled by the operation's long loops; once set, the operation
     /// returns 503 `solve_timeout` at its next poll.
     pub cancel: &'a Cancel,
+    /// The budget a solve reserves its estimated memory from before it
+    /// starts ([`memory::admit`]).
+    pub memory: &'a dyn SolveMemory,
 }
 
 impl Ctx<'static> {
     /// No clock ([`NoClock`]: solve times read 0) and a token that is
     /// never set ([`Cancel::never`]): for tests, benches and golden cases.
     pub fn detached() -> Ctx<'static> {
-        Ctx { clock: &NoClock, cancel: Cancel::never() }
+        Ctx { clock: &NoClock, cancel: Cancel::never(), memory: &Unlimited }
     }
 }
 
 impl<'a> Ctx<'a> {
-    /// A context of `clock` and `cancel`.
+    /// A context of `clock` and `cancel`, with no memory budget
+    /// ([`Unlimited`]).
     pub fn new(clock: &'a dyn Clock, cancel: &'a Cancel) -> Ctx<'a> {
-        Ctx { clock, cancel }
+        Ctx { clock, cancel, memory: &Unlimited }
+    }
+
+    /// This context with solves reserving their memory from `memory`.
+    pub fn with_memory(self, memory: &'a dyn SolveMemory) -> Ctx<'a> {
+        Ctx { memory, ..self }
     }
 }
 

@@ -2,9 +2,11 @@
 //! by CoM IK) or an explicit joint trajectory. The multibody ZMP, inverse
 //! dynamics and actuator sizing all start here.
 
+use super::Ctx;
 use super::cancel::{Cancel, Cancelled};
 use super::gait::{ComIkIn, ComIkMethodIn, GaitPlanRequest, ik_problem, per_sample_reply, solve_request};
-use super::limits::{MAX_OUTPUT_VALUES, check_output, output_values};
+use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
+use super::memory::Work;
 use super::model::RobotRef;
 use super::problem::Problem;
 use crate::gait::joints::{differentiate, joint_trajectory};
@@ -123,11 +125,11 @@ pub(crate) fn resolve_motion(
     plan: Option<&GaitPlanRequest>,
     trajectory: Option<&JointTrajectoryIn>,
     reply_per_sample: &dyn Fn(&Model) -> usize,
-    cancel: &Cancel,
+    ctx: &Ctx,
 ) -> Result<ResolvedMotion, Problem> {
     match (plan, trajectory) {
-        (Some(plan), None) => from_plan(plan, reply_per_sample, cancel),
-        (None, Some(tr)) => from_trajectory(tr, reply_per_sample, cancel),
+        (Some(plan), None) => from_plan(plan, reply_per_sample, ctx),
+        (None, Some(tr)) => from_trajectory(tr, reply_per_sample, ctx),
         (Some(_), Some(_)) => Err(Problem::invalid("/trajectory", "give either plan or trajectory, not both")),
         (None, None) => {
             Err(Problem::invalid("/plan", "give a gait plan request (plan) or a joint trajectory (trajectory)"))
@@ -138,7 +140,7 @@ pub(crate) fn resolve_motion(
 fn from_plan(
     plan: &GaitPlanRequest,
     reply_per_sample: &dyn Fn(&Model) -> usize,
-    cancel: &Cancel,
+    ctx: &Ctx,
 ) -> Result<ResolvedMotion, Problem> {
     let ik = plan.com_ik.unwrap_or(ComIkIn {
         method: ComIkMethodIn::Newton,
@@ -149,8 +151,9 @@ fn from_plan(
     let settings = ik.settings("/plan/com_ik")?;
     let reply = per_sample_reply(plan, reply_per_sample, 0);
     let (model, gait, solved) =
-        solve_request(plan, Some((&settings, "/com_ik")), &reply, cancel).map_err(|p| p.under("/plan"))?;
-    let joints = joint_trajectory(&model, &solved.pattern, &settings, cancel)
+        solve_request(plan, Some((&settings, "/com_ik")), &|m| Work::Dynamics { nq: m.nq() }, &reply, ctx)
+            .map_err(|p| p.under("/plan"))?;
+    let joints = joint_trajectory(&model, &solved.pattern, &settings, ctx.cancel)
         .map_err(|e| ik_problem(e, gait.dt).under("/plan"))?;
     let pattern = &solved.pattern;
     let support = (0..pattern.timeline.samples).map(|k| pattern.timeline.phase_at(k).support).collect();
@@ -178,7 +181,7 @@ fn from_plan(
 fn from_trajectory(
     tr: &JointTrajectoryIn,
     reply_per_sample: &dyn Fn(&Model) -> usize,
-    cancel: &Cancel,
+    ctx: &Ctx,
 ) -> Result<ResolvedMotion, Problem> {
     let model = tr.robot.resolve("/trajectory/robot")?;
     let n = tr.q.len();
@@ -186,8 +189,11 @@ fn from_trajectory(
         return Err(Problem::invalid("/trajectory/q", format!("{n} samples; at most {MAX_TRAJECTORY_SAMPLES}")));
     }
     let per = reply_per_sample(&model).max(1);
-    check_output(
+    admit_output(
+        ctx,
         output_values(n, per, 0),
+        n,
+        Work::Dynamics { nq: model.nq() },
         "/trajectory/q",
         &format!("{n} samples × {per} numbers: give fewer samples (at most {})", MAX_OUTPUT_VALUES / per),
     )?;
@@ -249,7 +255,7 @@ fn from_trajectory(
                 SupportIn::Right => Support::Single(Side::Right),
             })
             .collect(),
-        None => infer_support(&model, &q, &tr.base_m, &base_yaw, cancel)?,
+        None => infer_support(&model, &q, &tr.base_m, &base_yaw, ctx.cancel)?,
     };
     Ok(ResolvedMotion {
         nq,

@@ -14,7 +14,8 @@
 use super::cancel::cancelled;
 use super::drives::{ActuatorRef, DriveSpec};
 use super::json;
-use super::limits::{MAX_OUTPUT_VALUES, check_output, output_values};
+use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
+use super::memory::Work;
 use super::model::SideName;
 use super::problem::{FieldError, Problem, ProblemKind};
 use super::sizing::{JointLoadsIn, JointSizingIn, SizingRequest, SizingResponse, size_actuators};
@@ -990,8 +991,11 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<Pa
     let per_sample =
         PARALLELOGRAM_GAIT_FIELDS_PER_SAMPLE + if points { PARALLELOGRAM_POINT_FIELDS_PER_SAMPLE } else { 0 };
     let n = params.sample_count();
-    check_output(
+    admit_output(
+        ctx,
         output_values(n, per_sample, 0),
+        n,
+        Work::Series,
         "/dt_s",
         &format!(
             "{n} samples × {per_sample} numbers: increase dt_s, take fewer steps{} (at most {} samples)",

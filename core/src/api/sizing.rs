@@ -23,7 +23,8 @@ use super::cancel::Cancel;
 use super::drives::{ActuatorRef, DriveSpec, ResolvedDrive, kind_fits};
 use super::dynamics::{ContactIn, UnrealisableOut, gravity, solve_dynamics, unrealisable_reason};
 use super::gait::GaitPlanRequest;
-use super::limits::{MAX_OUTPUT_VALUES, check_output, output_values};
+use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
+use super::memory::Work;
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
 use super::{Ctx, Warning};
@@ -412,8 +413,11 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
             return Err(Problem::invalid("/loads", "give one of plan, trajectory and loads"));
         }
         let per = per_sample(l.joints.len()).max(1);
-        check_output(
+        admit_output(
+            ctx,
             output_values(l.effort.len(), per, 0),
+            l.effort.len(),
+            Work::Series,
             "/loads/effort",
             &format!(
                 "{} samples × {per} numbers: give at most {} samples, or series: false",
@@ -428,7 +432,7 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
             req.plan.as_deref(),
             req.trajectory.as_deref(),
             &reply_per_sample,
-            ctx.cancel,
+            ctx,
         )?))
     };
     // The joints: names and, with a model, whether each is prismatic.

@@ -2,9 +2,10 @@
 //! inside the support polygon, and by how much.
 
 use super::Ctx;
-use super::cancel::{Cancel, Cancelled, cancelled};
+use super::cancel::{Cancelled, cancelled};
 use super::gait::{GaitPlanRequest, per_sample_reply, solve_request};
-use super::limits::{self, MAX_OUTPUT_VALUES, check_output, output_values};
+use super::limits::{self, MAX_OUTPUT_VALUES, output_values};
+use super::memory::Work;
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
 use crate::stability::multibody_zmp::{MotionError, ZmpTrajectory, multibody_zmp_trajectory};
@@ -168,7 +169,7 @@ pub fn zmp_check(req: ZmpCheckRequest, ctx: &Ctx) -> Result<ZmpCheckResponse, Pr
         ));
     }
     match (req.points, req.plan) {
-        (Some(p), None) => check_points(p, req.required_margin_m, ctx.cancel),
+        (Some(p), None) => check_points(p, req.required_margin_m, ctx),
         (None, Some(plan)) => {
             let per_sample = |_: &crate::model::Model| PLAN_CHECK_FIELDS_PER_SAMPLE;
             let polygons = |model: &crate::model::Model, steps: usize| {
@@ -177,7 +178,8 @@ pub fn zmp_check(req: ZmpCheckRequest, ctx: &Ctx) -> Result<ZmpCheckResponse, Pr
             let reply = |model: &crate::model::Model, footsteps: &crate::gait::footsteps::FootstepPlan, n| {
                 per_sample_reply(&plan, &per_sample, polygons(model, footsteps.steps.len()))(model, footsteps, n)
             };
-            let (_, settings, solved) = solve_request(&plan, None, &reply, ctx.cancel).map_err(|p| p.under("/plan"))?;
+            let (_, settings, solved) =
+                solve_request(&plan, None, &|_| Work::Plan, &reply, ctx).map_err(|p| p.under("/plan"))?;
             let pattern = &solved.pattern;
             let of_sample: Vec<usize> = pattern
                 .timeline
@@ -205,7 +207,7 @@ pub fn zmp_check(req: ZmpCheckRequest, ctx: &Ctx) -> Result<ZmpCheckResponse, Pr
     }
 }
 
-fn check_points(p: PointsIn, required: Option<f64>, cancel: &Cancel) -> Result<ZmpCheckResponse, Problem> {
+fn check_points(p: PointsIn, required: Option<f64>, ctx: &Ctx) -> Result<ZmpCheckResponse, Problem> {
     let n = p.points_m.len();
     if n == 0 || n > MAX_SERIES_SAMPLES {
         return Err(Problem::invalid("/points/points_m", format!("{n} points; give 1 to {MAX_SERIES_SAMPLES}")));
@@ -228,7 +230,7 @@ fn check_points(p: PointsIn, required: Option<f64>, cancel: &Cancel) -> Result<Z
     } else {
         ("/points/points_m", format!("give at most {} points", (MAX_OUTPUT_VALUES - fixed) / per_point))
     };
-    check_output(output_values(n, per_point, fixed), at, &how)?;
+    limits::admit_output(ctx, output_values(n, per_point, fixed), n, Work::Series, at, &how)?;
     let mut polygons = Vec::with_capacity(p.polygons_m.len());
     for (i, poly) in p.polygons_m.iter().enumerate() {
         let at = format!("/points/polygons_m/{i}");
@@ -274,7 +276,7 @@ fn check_points(p: PointsIn, required: Option<f64>, cancel: &Cancel) -> Result<Z
             ));
         }
     };
-    let c = check_series(&to_points(&p.points_m), &of_sample, &polygons, required, cancel)?;
+    let c = check_series(&to_points(&p.points_m), &of_sample, &polygons, required, ctx.cancel)?;
     Ok(ZmpCheckResponse {
         checks: vec![out(p.kind, c, p.dt_s, &polygons, &of_sample)],
         polygons_m: polygons.iter().map(|p| p.iter().map(|v| [v.x, v.y]).collect()).collect(),
@@ -360,7 +362,7 @@ const MULTIBODY_FIELDS_PER_SAMPLE: usize = 5;
 pub fn multibody_zmp(req: MultibodyZmpRequest, ctx: &Ctx) -> Result<MultibodyZmpResponse, Problem> {
     let gravity = limits::GRAVITY.check("/gravity_mps2", req.gravity_mps2.unwrap_or(crate::STANDARD_GRAVITY))?;
     let per_sample = |_: &crate::model::Model| MULTIBODY_FIELDS_PER_SAMPLE;
-    let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref(), &per_sample, ctx.cancel)?;
+    let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref(), &per_sample, ctx)?;
     let compare = m.planned_zmp.clone().unwrap_or_else(|| vec![[0.0; 2]; m.samples()]);
     let t = multibody_zmp_trajectory(&m.model, &m.sampled(), &compare, gravity, ctx.cancel).map_err(|e| {
         let field = match (&e, m.at) {
