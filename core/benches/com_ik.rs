@@ -4,7 +4,7 @@
 //! FORREST 0.24 m and 0.70 m), planned by the extended capture point at
 //! 200 Hz (dt = 5 ms), feet moving as planned. Each measured solve is warm
 //! started from the previous sample's solution, as in a real trajectory.
-//! Seed 001 reports 2415 solves/s (MATLAB, ε = 1 mm); the target for
+//! Şanlıtürk & Kocabaş 2024 reports 2415 solves/s (MATLAB, ε = 1 mm); the target for
 //! `newton` at 1e-9 m is ≥ 250 000 samples/s (≤ 4 µs per sample).
 
 use criterion::{Criterion, criterion_group, criterion_main};
@@ -20,7 +20,7 @@ use gaitlab_core::model::presets::preset;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use std::hint::black_box;
 
-/// The seed 001 walk's CoM and feet at every sample, as CoM IK targets.
+/// The Şanlıtürk & Kocabaş 2024 walk's CoM and feet at every sample, as CoM IK targets.
 fn targets(model: &Model, width: f64, com_height: f64) -> Vec<ComIkTarget> {
     let walk = WalkParameters::straight(6, 0.3, width);
     let settings = GaitSettings {

@@ -1,4 +1,4 @@
-//! Seed 000's parallelogram biped on the preset:
+//! Virgala et al. 2022's parallelogram biped on the preset:
 //!
 //! - `configuration/two_pass` and `configuration/exact`: one configuration
 //!   solve on an 8° slope standing on the right foot with the left lifted

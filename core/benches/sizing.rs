@@ -3,7 +3,7 @@
 //! double support; CoM at 0.70 m; extended capture point; Newton CoM IK),
 //! through `api::size_actuators` as the server and the WASM bundle call it:
 //!
-//! - `all_joints_table2`: every one of the 12 joints on its seed 003
+//! - `all_joints_table2`: every one of the 12 joints on its Zhu & Thomas 2023
 //!   Table 2 joint drive (direct), with recommendations — the whole
 //!   pipeline: plan, CoM IK, inverse dynamics (the double-support QPs),
 //!   drive maps, checks, and each joint's recommendation sized over the

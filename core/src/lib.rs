@@ -2,7 +2,7 @@
 //! design and program walking robots.
 //!
 //! Everything here is pure computation: no I/O, no clock, no environment, no
-//! randomness, and no panics on input (DESIGN.md, invariant 1). The robot
+//! randomness, and no panics on input (ARCHITECTURE.md, "core"). The robot
 //! [`model::Model`] is built once, validated, and never modified; per-call
 //! scratch lives in [`model::Data`] (Pinocchio's Model/Data split).
 //!

@@ -3,7 +3,7 @@
 //! Every route extracts its input, runs one `core::api` function (solves
 //! off the async reactor, behind a concurrency limit and a time limit) and
 //! returns its [`Reply`]. There is no numerics and no validation here
-//! (DESIGN.md, invariant 3); errors of the HTTP layer itself — a wrong
+//! (ARCHITECTURE.md, "server"); errors of the HTTP layer itself — a wrong
 //! content type, a body over the limit, an unknown route — are turned into
 //! the same RFC 9457 problems the core returns, so no plain-text error of
 //! axum ever reaches a client.

@@ -96,7 +96,7 @@ async fn forward_kinematics(State(solver): State<Solver>, JsonBody(body): JsonBo
 }
 
 /// Joint angles that put the CoM on each target with both soles on their
-/// poses (seed 001's CCGD, or Newton with the exact CoM Jacobian).
+/// poses (Şanlıtürk & Kocabaş 2024's CCGD, or Newton with the exact CoM Jacobian).
 #[utoipa::path(
     post,
     path = "/v1/kinematics/com-ik",
@@ -137,7 +137,7 @@ async fn multibody_zmp(State(solver): State<Solver>, JsonBody(body): JsonBody) -
 }
 
 /// Each foot's centre of pressure and the combined ZMP from 6-axis
-/// force/torque readings (seed 001 eqs 15–16 generalised to any sensor
+/// force/torque readings (Şanlıtürk & Kocabaş 2024 eqs 15–16 generalised to any sensor
 /// frame), with the friction-cone check when `mu` is given. Send JSON, or
 /// CSV (`Content-Type: text/csv`, one row per sample, columns `t_s`,
 /// `left_fx_n … left_mz_nm`, `right_fx_n … right_mz_nm`, optional
@@ -186,7 +186,7 @@ async fn ft_zmp(
 }
 
 /// Static stability of a pose (or a CoG over a support polygon) on a slope:
-/// the CoG's projection along gravity, the tip-over margin, seed 000 eq 55's
+/// the CoG's projection along gravity, the tip-over margin, Virgala et al. 2022 eq 55's
 /// CoG shift, the steepest slopes it stands on, and the slip limit.
 #[utoipa::path(
     post,
@@ -199,7 +199,7 @@ async fn static_stability(State(solver): State<Solver>, JsonBody(body): JsonBody
     solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::static_check)).await
 }
 
-/// A push during a planned walk, with seed 003's capture-point control
+/// A push during a planned walk, with Zhu & Thomas 2023's capture-point control
 /// (eqs 49–51) and the ZMP clipped to the support polygon: does it recover,
 /// how long is the ZMP saturated, and (on request) the largest survivable
 /// push at that instant by bisection.
@@ -216,7 +216,7 @@ async fn push(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Respons
 
 /// Joint torques along a gait plan's joint trajectory or a given one, by
 /// floating-base recursive Newton–Euler, with the ground's wrench split
-/// over the feet (the stance foot in single support; seed 003 eqs 54–56's
+/// over the feet (the stance foot in single support; Zhu & Thomas 2023 eqs 54–56's
 /// QP in double support) and each foot's centre of pressure.
 #[utoipa::path(
     post,
@@ -254,7 +254,7 @@ async fn size_actuators(State(solver): State<Solver>, JsonBody(body): JsonBody) 
 
 /// A drive model over a range of joint angles: its ratio, the joint torque
 /// and speed an actuator's limits give through it, and for the ball-screw
-/// knee its lever arm and stiffness (seed 003 Fig. 8); for the parallel
+/// knee its lever arm and stiffness (Zhu & Thomas 2023 Fig. 8); for the parallel
 /// ankle a grid of poses with reach and capability (Figs. 10–11).
 #[utoipa::path(
     post,
@@ -267,7 +267,7 @@ async fn evaluate_drive(State(solver): State<Solver>, JsonBody(body): JsonBody) 
     solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::evaluate_drive)).await
 }
 
-/// Seed 000's parallelogram biped as the preset: the paper's bought parts
+/// Virgala et al. 2022's parallelogram biped as the preset: the paper's bought parts
 /// in a robot of our dimensions, every number explained in the docs.
 #[utoipa::path(
     get,
@@ -280,7 +280,7 @@ async fn parallelogram_preset() -> Response {
 }
 
 /// α, β, v_L, v_P that put the CoG's vertical projection on x_T with the
-/// right sole at (x_P, y_P) and the base at v_Z, on a slope: seed 000's
+/// right sole at (x_P, y_P) and the base at v_Z, on a slope: Virgala et al. 2022's
 /// two-pass method (eqs 55–78) or an exact solve, with the CoG's miss.
 #[utoipa::path(
     post,
@@ -294,7 +294,7 @@ async fn parallelogram_configuration(State(solver): State<Solver>, JsonBody(body
 }
 
 /// Every joint point and part CoG of given α, β, v_L, v_P, in the ground
-/// and the gravity frame (seed 000 eqs 1–38).
+/// and the gravity frame (Virgala et al. 2022 eqs 1–38).
 #[utoipa::path(
     post,
     path = "/v1/parallelogram/forward",
@@ -306,7 +306,7 @@ async fn parallelogram_forward(State(solver): State<Solver>, JsonBody(body): Jso
     solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_forward)).await
 }
 
-/// The static gait of seed 000's Fig. 10 (six phases a step, flat or on a
+/// The static gait of Virgala et al. 2022's Fig. 10 (six phases a step, flat or on a
 /// slope): α, β, v_L, v_P over time, the points, the CoG and its
 /// static-stability margin, the base height, the actuator loads, and the
 /// ankle servos and linear actuators sized against their ratings. At most
@@ -322,7 +322,7 @@ async fn parallelogram_gait(State(solver): State<Solver>, JsonBody(body): JsonBo
     solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_gait)).await
 }
 
-/// A turn on the rotating foot pad (seed 000 §7.1: 30° in 2 s): the pad
+/// A turn on the rotating foot pad (Virgala et al. 2022 §7.1: 30° in 2 s): the pad
 /// servo's angle, rate and torque over time, the yaw inertia, the pad's
 /// grip, and the pad servo sized against its ratings.
 #[utoipa::path(

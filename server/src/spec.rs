@@ -29,7 +29,7 @@ use utoipa::openapi::{HttpMethod, OpenApi, Ref, RefOr, ResponseBuilder, content:
         (name = "stability", description = "ZMP, CoP and capture-point checks against support polygons"),
         (name = "dynamics", description = "Inverse dynamics: joint torques and contact wrenches"),
         (name = "actuators", description = "Actuator catalogue, drive models and sizing"),
-        (name = "parallelogram", description = "Seed 000's parallelogram biped: configuration, slopes, static gait, turning, actuator checks"),
+        (name = "parallelogram", description = "Virgala et al. 2022's parallelogram biped: configuration, slopes, static gait, turning, actuator checks"),
         (name = "service", description = "Health")
     )
 )]

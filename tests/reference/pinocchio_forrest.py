@@ -14,7 +14,7 @@ How to run (Python 3.11, from the repository root):
     python3 tests/reference/pinocchio_forrest.py
 
 The model is built here **independently** of gaitlab's Rust code, from the
-numbers of seed 003 (Zhu & Thomas, Robotics 2023, 12, 82), Table 4, with the
+numbers of Zhu & Thomas 2023 (Zhu & Thomas, Robotics 2023, 12, 82), Table 4, with the
 readings documented in ``core/src/model/presets/forrest.rs``:
 
 - the base (Table 4's link 6) is the free-flyer body, x forward, y left, z up;
@@ -242,7 +242,7 @@ def main() -> None:
     cases = [case(rng, "at rest (gravity only)", 0.0, 0.0, fixed, free)]
     cases += [case(rng, f"random motion {k}", 1.0, 1.0, fixed, free) for k in range(1, 6)]
     out = {
-        "description": "Pinocchio's RNEA on FORREST (seed 003 Table 4), built independently by "
+        "description": "Pinocchio's RNEA on FORREST (Zhu & Thomas 2023 Table 4), built independently by "
         "tests/reference/pinocchio_forrest.py; compared in core/src/dynamics/rnea.rs",
         "pinocchio_version": pin.__version__,
         "gravity": GRAVITY,

@@ -5,16 +5,16 @@
 //!
 //! - Robot page: pick `forrest`, move the knee slider, see the CoM readout
 //!   and the stick figure change.
-//! - Gait page: run the seed 001 preset, compare a second generator, see
+//! - Gait page: run the Şanlıtürk & Kocabaş 2024 preset, compare a second generator, see
 //!   the plots and diagnostics, restore the inputs from the permalink.
 //! - Stability page: check a plan's ZMP, capture point and multibody ZMP,
 //!   load F/T CSVs (and see a bad one rejected), tip a pose over on the
 //!   slope slider, push the robot and find the largest push.
-//! - Actuators page: size FORREST's seed 003 walk on its Table 2 drives (the
+//! - Actuators page: size FORREST's Zhu & Thomas 2023 walk on its Table 2 drives (the
 //!   knee fails its speed check), swap the knees' actuators until it
 //!   passes, flip to kg·cm, mark the knee drive's lever-arm peak, export the
 //!   CSV and restore the sizing from its permalink.
-//! - Parallelogram page: tilt seed 000's biped to 8° (α follows, the
+//! - Parallelogram page: tilt Virgala et al. 2022's biped to 8° (α follows, the
 //!   two-pass CoG miss under 0.1 mm), see an infeasible x_P named, run and
 //!   animate the static gait (plots, a positive margin, four actuators
 //!   sized), turn on the pad (a peak torque), restore from the permalink.

@@ -1,4 +1,4 @@
-//! Server/WASM parity (DESIGN.md, invariant 4): the same requests through
+//! Server/WASM parity (ARCHITECTURE.md, invariant 2): the same requests through
 //! the HTTP server and through the WASM bundle in Node give equal answers —
 //! status, shape and strings exactly, numbers within 1e-12 relative (the
 //! two builds may round transcendental functions differently; the JSON

@@ -1,4 +1,4 @@
-//! Seed 003's ball-screw knee (FORREST, §3.2 and §4.2, eqs 1–9): a motor
+//! Zhu & Thomas 2023's ball-screw knee (FORREST, §3.2 and §4.2, eqs 1–9): a motor
 //! turns a ball screw of pitch p whose nut pushes, through a compression
 //! spring, on a rod between a pivot A on the thigh and a pivot B on the
 //! calf.
@@ -38,7 +38,7 @@
 //! 2π τ_m b/p and k_s b² = 786 N·m/rad and the speed (∝ 1/h) is lowest:
 //! the paper's "highest at 60°" holds, with the flexion sign below.
 //!
-//! **Readings of the paper** (DESIGN.md "Known problems in the papers"):
+//! **Readings of the paper** (all readings of the papers: docs/papers.md):
 //! - With R(q4) counter-clockwise as printed, flexion is a **negative**
 //!   q4: only then does h peak near 60° of flexion (for positive q4 the
 //!   peak would sit at +169.5°). gaitlab's FORREST preset also has knee
@@ -73,26 +73,26 @@ use super::triangle::{self, Triangle};
 use super::{ActuatorLoad, ActuatorState, DriveError, Efficiency, JointState, LimitFlags};
 use std::f64::consts::PI;
 
-/// Thigh pivot A in the knee frame \[m\] (seed 003 eq 1).
+/// Thigh pivot A in the knee frame \[m\] (Zhu & Thomas 2023 eq 1).
 pub const FORREST_THIGH_POINT_M: [f64; 2] = [0.235, 0.065];
-/// Calf pivot B at q4 = 0 \[m\] (seed 003 eq 1).
+/// Calf pivot B at q4 = 0 \[m\] (Zhu & Thomas 2023 eq 1).
 pub const FORREST_CALF_POINT_M: [f64; 2] = [-0.08, 0.065];
-/// Ball-screw pitch \[m\]: 4 mm (seed 003 §3.1–3.2).
+/// Ball-screw pitch \[m\]: 4 mm (Zhu & Thomas 2023 §3.1–3.2).
 pub const FORREST_SCREW_PITCH_M: f64 = 0.004;
-/// Knee spring stiffness \[N/m\]: 74 N/mm (seed 003 §3.2).
+/// Knee spring stiffness \[N/m\]: 74 N/mm (Zhu & Thomas 2023 §3.2).
 pub const FORREST_KNEE_SPRING_N_PER_M: f64 = 74_000.0;
-/// Knee spring's maximum force \[N\] (seed 003 §3.2).
+/// Knee spring's maximum force \[N\] (Zhu & Thomas 2023 §3.2).
 pub const FORREST_KNEE_SPRING_MAX_FORCE_N: f64 = 1800.0;
-/// Knee maximum torque \[N·m\] (seed 003 Table 2).
+/// Knee maximum torque \[N·m\] (Zhu & Thomas 2023 Table 2).
 pub const FORREST_KNEE_MAX_TORQUE_NM: f64 = 195.0;
-/// Knee maximum speed \[rad/s\]: 15.8 rpm (seed 003 Table 2).
+/// Knee maximum speed \[rad/s\]: 15.8 rpm (Zhu & Thomas 2023 Table 2).
 pub const FORREST_KNEE_MAX_SPEED_RAD_S: f64 = 15.8 * PI / 30.0;
 /// Ball-screw efficiency, 90 % both ways: ball-screw catalogues quote
-/// about 90 % or more in either direction at usual lead angles; seed 003
+/// about 90 % or more in either direction at usual lead angles; Zhu & Thomas 2023
 /// gives none. Assumed, not measured.
 pub const BALL_SCREW_EFFICIENCY: Efficiency = Efficiency { forward: 0.9, backward: 0.9 };
 
-/// The knee drive's parameters. [`Default`] is FORREST (seed 003).
+/// The knee drive's parameters. [`Default`] is FORREST.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KneeParams {
     /// Thigh pivot A in the knee frame \[m\].
@@ -167,7 +167,7 @@ pub struct LeverArmPeak {
     pub lever_arm_m: f64,
 }
 
-/// One sample of seed 003's Fig. 8: what the knee can do at one angle.
+/// One sample of Zhu & Thomas 2023's Fig. 8: what the knee can do at one angle.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct KneeCurvePoint {
     /// Knee angle q4 \[rad\].
@@ -351,7 +351,7 @@ impl BallScrewKnee {
         MotorLimits { torque_nm: torque_nm / n, speed_rad_s: speed_rad_s * n }
     }
 
-    /// Seed 003's Fig. 8 as data: [`KneeCurvePoint`]s at `samples` ≥ 2
+    /// Zhu & Thomas 2023's Fig. 8 as data: [`KneeCurvePoint`]s at `samples` ≥ 2
     /// evenly spaced knee angles from `range[0]` to `range[1]` \[rad\], both
     /// inside [`BallScrewKnee::working_range`], for a motor with limits
     /// `motor`.

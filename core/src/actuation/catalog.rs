@@ -7,7 +7,7 @@
 //! ([`crate::api::actuators::ActuatorSpec`], the shape `GET /v1/actuators`
 //! returns and a sizing request's inline actuators take), read through
 //! those types into the domain types below, which derive nothing from
-//! serde (DESIGN.md, invariant 2).
+//! serde (ARCHITECTURE.md, "core").
 //!
 //! [`Actuator`] holds an actuator's own ratings ([`Ratings`]: at the servo
 //! shaft, the linear actuator's rod or, for a joint drive, the joint);
@@ -32,17 +32,17 @@
 //!
 //! | entry | numbers | source |
 //! |---|---|---|
-//! | Hitec HS-645MG | 4.8 V: 7.7 kg·cm = 0.7551 N·m, 0.24 s/60° = 4.363 rad/s; 6.0 V: 9.6 kg·cm = 0.9414 N·m, 0.20 s/60° = 5.236 rad/s; 55 g | Hitec product page (secondary); seed 000 §7 (6 V torque, mass) |
-//! | Hitec HS-82MG | 6.0 V: 3.4 kg·cm = 0.3334 N·m; 19 g | seed 000 §7; Hitec product page (secondary) |
+//! | Hitec HS-645MG | 4.8 V: 7.7 kg·cm = 0.7551 N·m, 0.24 s/60° = 4.363 rad/s; 6.0 V: 9.6 kg·cm = 0.9414 N·m, 0.20 s/60° = 5.236 rad/s; 55 g | Hitec product page (secondary); Virgala et al. 2022 §7 (6 V torque, mass) |
+//! | Hitec HS-82MG | 6.0 V: 3.4 kg·cm = 0.3334 N·m; 19 g | Virgala et al. 2022 §7; Hitec product page (secondary) |
 //! | Actuonix L12-100-50 | 22 N max force lifted, 25 mm/s no load, peak power 17 N at 14 mm/s, back-drive 12 N, 20 % duty, 56 g, 100 mm stroke, 152 mm closed | L12 datasheet rev F, Nov 2019 (secondary) |
 //! | Actuonix L12-100-100 | 42 N, 12 mm/s, 20 % duty, 56 g | L12 datasheet (secondary) |
 //! | Actuonix L12-100-210 | 80 N, 6.5 mm/s, peak power 62 N at 3.2 mm/s, back-drive 45 N, 200 N static, 20 % duty, 56 g, 6 V and 12 V | L12 datasheet (secondary) |
-//! | Firgelli L12 of seed 000 | 24.5 N "maximum working load", 56 g, self-locking | seed 000 §7 |
-//! | FORREST hip 1–3, knee, ankle 1–2 | 120 / 107 / 315 / 195 / 212 / 138 N·m at 31.9 / 19.9 / 29 / 15.8 / 35 / 47 rpm | seed 003 Table 2 |
+//! | Firgelli L12 of Virgala et al. 2022 | 24.5 N "maximum working load", 56 g, self-locking | Virgala et al. 2022 §7 |
+//! | FORREST hip 1–3, knee, ankle 1–2 | 120 / 107 / 315 / 195 / 212 / 138 N·m at 31.9 / 19.9 / 29 / 15.8 / 35 / 47 rpm | Zhu & Thomas 2023 Table 2 |
 //!
 //! # Readings, gaps and disagreements
 //!
-//! - Seed 000 quotes the HS-645MG at 9.6 kg·cm = "942 N·mm" at 6 V:
+//! - Virgala et al. 2022 quotes the HS-645MG at 9.6 kg·cm = "942 N·mm" at 6 V:
 //!   9.6 kg·cm is 941.4 N·mm (the paper rounds up), and the HS-82MG at
 //!   3.4 kg·cm = "333.5 N·mm": 333.4 N·mm.
 //! - HS-82MG: its 4.8 V torque and its no-load speeds were not found in any
@@ -51,12 +51,12 @@
 //! - L12 100:1: the peak-power point and the back-drive force were not
 //!   found; they are absent. The masses of the 10, 30 and 50 mm strokes were
 //!   not found either, so the catalogue holds the 100 mm stroke (56 g, the
-//!   mass seed 000 gives its "Firgelli L12").
-//! - Seed 000's "maximum working load of the Firgelli L12 … 24.5 N" matches
+//!   mass Virgala et al. 2022 gives its "Firgelli L12").
+//! - Virgala et al. 2022's "maximum working load of the Firgelli L12 … 24.5 N" matches
 //!   no gearing of the Actuonix rev F figures (max force lifted 22 N at
 //!   50:1, 42 N at 100:1, 80 N at 210:1); 24.5 N is 2.5 kgf, and the
 //!   variant and catalogue edition are not identifiable. It is kept as its
-//!   own entry, `firgelli_l12_seed000`, so the paper's check reproduces; the
+//!   own entry, `firgelli_l12_virgala2022`, so the paper's check reproduces; the
 //!   paper's 12 N demand is below every gearing's rating anyway. (Firgelli
 //!   sold the L12 before its maker was renamed Actuonix; the Phidgets
 //!   library's Firgelli-era table has 23 / 12 / 5 mm/s where Actuonix now
@@ -64,14 +64,14 @@
 //! - "Max force lifted" is a working maximum at the 20 % duty limit, not a
 //!   continuous rating; no L12 stall force is published. The peak-power
 //!   point and the max force are different operating points.
-//! - Seed 003's Table 2 gives each FORREST joint a maximum torque and a
+//! - Zhu & Thomas 2023's Table 2 gives each FORREST joint a maximum torque and a
 //!   maximum speed "considering the gear and drive system", not a
 //!   torque–speed line ([`TorqueSpeed::Limits`]); no mass or voltage. The
 //!   knee's figures pass through a ball-screw linkage whose ratio varies
 //!   with the angle, and the two ankle axes share two motors, so their
 //!   maxima are not available at once. The FORREST preset reads hip 1–3 as
 //!   yaw, roll, pitch and ankle 1–2 as pitch, roll.
-//! - The L12 is self-locking (seed 000): unpowered it holds until the load
+//! - The L12 is self-locking: unpowered it holds until the load
 //!   exceeds the back-drive force.
 
 use crate::STANDARD_GRAVITY;
@@ -189,7 +189,7 @@ pub enum TorqueSpeed {
         /// Speed at zero torque \[rad/s\].
         no_load_speed_radps: f64,
     },
-    /// A maximum torque and a maximum speed published separately (seed 003
+    /// A maximum torque and a maximum speed published separately (Zhu & Thomas 2023
     /// Table 2); the envelope between them is not, and reading it as a box
     /// is the optimistic choice.
     Limits {
@@ -761,7 +761,7 @@ mod tests {
                 ("actuonix_l12_100_50", "linear_actuator"),
                 ("actuonix_l12_100_100", "linear_actuator"),
                 ("actuonix_l12_100_210", "linear_actuator"),
-                ("firgelli_l12_seed000", "linear_actuator"),
+                ("firgelli_l12_virgala2022", "linear_actuator"),
                 ("forrest_hip_1", "joint_drive"),
                 ("forrest_hip_2", "joint_drive"),
                 ("forrest_hip_3", "joint_drive"),
@@ -805,7 +805,7 @@ mod tests {
         assert!(get("hitec_hs82mg").rating_at(4.8).is_none());
         assert_eq!(get("hitec_hs82mg").mass_kg(), Some(0.019));
 
-        // Seed 003 Table 2: max torque [N·m], max speed [rpm].
+        // Zhu & Thomas 2023 Table 2: max torque [N·m], max speed [rpm].
         let table2 = [
             ("forrest_hip_1", 120.0, 31.9),
             ("forrest_hip_2", 107.0, 19.9),
@@ -850,11 +850,11 @@ mod tests {
         }
     }
 
-    /// Seed 000 §7: the HS-645MG needs 585 N·mm against "9.6 kg·cm (i.e.,
+    /// Virgala et al. 2022 §7: the HS-645MG needs 585 N·mm against "9.6 kg·cm (i.e.,
     /// 942 N·mm)" at 6 V. 9.6 × 9.80665 × 10 = 941.4384 N·mm = 0.9414 N·m;
     /// the paper rounds up to 942.
     #[test]
-    fn seed_000_hs645mg_check() {
+    fn virgala2022_hs645mg_check() {
         let stall = stall_at("hitec_hs645mg", 6.0);
         assert!(close(stall, 9.6 * 9.80665 * 1e-2));
         assert!((stall - 0.9414).abs() < 5e-5);
@@ -862,26 +862,26 @@ mod tests {
         assert!(0.585 < stall);
     }
 
-    /// Seed 000 §7.1: the HS-82MG needs 28.5 N·mm against "3.4 kg·cm (333.5
+    /// Virgala et al. 2022 §7.1: the HS-82MG needs 28.5 N·mm against "3.4 kg·cm (333.5
     /// N·mm)" at 6 V. 3.4 × 98.0665 = 333.4261 N·mm; the paper prints 333.5.
     #[test]
-    fn seed_000_hs82mg_check() {
+    fn virgala2022_hs82mg_check() {
         let stall = stall_at("hitec_hs82mg", 6.0);
         assert!(close(stall * 1e3, 333.4261));
         assert!((stall * 1e3 - 333.5).abs() < 0.1);
         assert!(0.0285 < stall);
     }
 
-    /// Seed 000 §7: the L12 needs 12 N against a "maximum working load …
+    /// Virgala et al. 2022 §7: the L12 needs 12 N against a "maximum working load …
     /// 24.5 N". The paper's figure is its own entry; no Actuonix gearing
     /// has it, and every one exceeds 12 N.
     #[test]
-    fn seed_000_l12_check() {
-        let paper = get("firgelli_l12_seed000").linear().expect("linear");
+    fn virgala2022_l12_check() {
+        let paper = get("firgelli_l12_virgala2022").linear().expect("linear");
         assert_eq!(paper.max_force_n, 24.5);
         assert!(12.0 < paper.max_force_n);
         assert!(paper.self_locking);
-        assert_eq!(get("firgelli_l12_seed000").mass_kg(), Some(0.056));
+        assert_eq!(get("firgelli_l12_virgala2022").mass_kg(), Some(0.056));
         let gearings: Vec<_> = ["actuonix_l12_100_50", "actuonix_l12_100_100", "actuonix_l12_100_210"]
             .map(|id| {
                 let l = get(id).linear().expect("linear");

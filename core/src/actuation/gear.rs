@@ -14,7 +14,7 @@
 //! [`HARMONIC_DRIVE_EFFICIENCY`], an assumed mid-range value: strain-wave
 //! gear efficiency depends strongly on ratio, input speed, load torque
 //! and temperature, and is lower back-driven. No seed paper gives one
-//! (FORREST's SENSODRIVE hip actuators, seed 003 §3.1, have harmonic gears
+//! (FORREST's SENSODRIVE hip actuators, Zhu & Thomas 2023 §3.1, have harmonic gears
 //! of unpublished ratio); replace it with the catalogue's curve at the
 //! operating point.
 

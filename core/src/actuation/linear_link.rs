@@ -1,8 +1,8 @@
-//! A linear actuator driving a joint: seed 000's Firgelli L12 on the
+//! A linear actuator driving a joint: Virgala et al. 2022's Firgelli L12 on the
 //! parallelogram biped's linear link, and the general case of a linear
 //! actuator pinned between two links across a revolute joint.
 //!
-//! **Seed 000** (Virgala et al. 2022, §5 and §7). The generalized
+//! **Virgala et al. 2022** (§5 and §7). The generalized
 //! coordinates v_L and v_P are "extrusions of Firgelli L12 linear motors"
 //! (§5): the base Z hangs v_L below the parallelogram's point 3,
 //! `G_Z = G_3 · T(0, −v_L)` (eq 6), and eq 45 gives `v_L = l cos α + n − v_Z`.
@@ -40,7 +40,7 @@
 //!
 //! The drive itself is lossless by default: the pins lose little and the
 //! actuator's own screw losses are inside its rating at the rod. The L12
-//! is self-locking (seed 000): that is a property of the actuator for the
+//! is self-locking: that is a property of the actuator for the
 //! catalogue, not of this linkage.
 
 use super::triangle::Triangle;
@@ -59,7 +59,7 @@ const STROKE_TOLERANCE_M: f64 = 1e-12;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum LinkGeometry {
     /// A prismatic joint whose coordinate is the extension: `e = q +
-    /// extension_at_zero_m` (seed 000's v_L and v_P: 0).
+    /// extension_at_zero_m` (Virgala et al. 2022's v_L and v_P: 0).
     Prismatic {
         /// Extension at q = 0 \[m\].
         extension_at_zero_m: f64,
@@ -87,9 +87,9 @@ pub struct LinearLinkParams {
 }
 
 impl LinearLinkParams {
-    /// Seed 000's linear link: the L12's extension is the joint coordinate
+    /// Virgala et al. 2022's linear link: the L12's extension is the joint coordinate
     /// v_L, over the 100 mm stroke.
-    pub fn seed000_l12() -> LinearLinkParams {
+    pub fn virgala2022_l12() -> LinearLinkParams {
         LinearLinkParams {
             geometry: LinkGeometry::Prismatic { extension_at_zero_m: 0.0 },
             stroke_m: L12_STROKE_M,
@@ -182,9 +182,9 @@ impl LinearLink {
         Ok(LinearLink { params, kind })
     }
 
-    /// Seed 000's linear link ([`LinearLinkParams::seed000_l12`]).
-    pub fn seed000_l12() -> LinearLink {
-        LinearLink::new(LinearLinkParams::seed000_l12()).expect("the seed 000 linear link is valid")
+    /// Virgala et al. 2022's linear link ([`LinearLinkParams::virgala2022_l12`]).
+    pub fn virgala2022_l12() -> LinearLink {
+        LinearLink::new(LinearLinkParams::virgala2022_l12()).expect("the Virgala et al. 2022 linear link is valid")
     }
 
     /// The parameters.
@@ -280,12 +280,12 @@ mod tests {
     use super::*;
     use crate::actuation::PowerFlow;
 
-    /// Seed 000: v_L is the extension, so the joint's 12 N (the paper's
+    /// Virgala et al. 2022: v_L is the extension, so the joint's 12 N (the paper's
     /// largest simulated load) at 10 mm/s is the rod's 12 N at 10 mm/s.
     /// v_L = −1 mm or 101 mm is outside the 100 mm stroke: flagged.
     #[test]
-    fn seed000_direct_link() {
-        let link = LinearLink::seed000_l12();
+    fn virgala2022_direct_link() {
+        let link = LinearLink::virgala2022_l12();
         let joint = JointState { position: 0.03, velocity: 0.01, effort: 12.0 };
         let a = link.to_actuator(joint).unwrap();
         assert_eq!((a.position, a.velocity, a.effort), (0.03, 0.01, 12.0));
@@ -381,6 +381,6 @@ mod tests {
         let never =
             LinkGeometry::Revolute { parent_point_m: [0.1, 0.0], child_point_m: [0.0, 0.05], retracted_length_m: 0.2 };
         assert!(LinearLink::new(LinearLinkParams { geometry: never, ..LinearLinkParams::l12_crank() }).is_err());
-        assert!(LinearLink::new(LinearLinkParams { stroke_m: 0.0, ..LinearLinkParams::seed000_l12() }).is_err());
+        assert!(LinearLink::new(LinearLinkParams { stroke_m: 0.0, ..LinearLinkParams::virgala2022_l12() }).is_err());
     }
 }

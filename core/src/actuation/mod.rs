@@ -28,10 +28,10 @@
 //! | drive | file | ratio N(q) | source |
 //! | --- | --- | --- | --- |
 //! | gear, harmonic drive | [`gear`] | constant | — |
-//! | ball-screw knee | [`ball_screw_knee`] | 2π J_AB(q)/p | seed 003 eqs 1–9 |
-//! | two-slider parallel ankle | [`parallel_ankle`] | (2/r) J(q), 2×2 | seed 003 eqs 10–17 |
-//! | linear actuator on a link | [`linear_link`] | 1 or dℓ/dq | seed 000 (Firgelli L12) |
-//! | hobby servo, direct | [`servo`] | 1 | seed 000 (HS-645MG, HS-82MG) |
+//! | ball-screw knee | [`ball_screw_knee`] | 2π J_AB(q)/p | Zhu & Thomas 2023 eqs 1–9 |
+//! | two-slider parallel ankle | [`parallel_ankle`] | (2/r) J(q), 2×2 | Zhu & Thomas 2023 eqs 10–17 |
+//! | linear actuator on a link | [`linear_link`] | 1 or dℓ/dq | Virgala et al. 2022 (Firgelli L12) |
+//! | hobby servo, direct | [`servo`] | 1 | Virgala et al. 2022 (HS-645MG, HS-82MG) |
 //!
 //! [`Drive`] is the one type the sizing code needs: it treats all drives
 //! alike through slices of [`JointState`] and [`ActuatorState`] and writes
@@ -324,9 +324,9 @@ impl std::error::Error for DriveError {}
 pub enum Drive {
     /// Gear or harmonic drive.
     Gear(GearDrive),
-    /// Seed 003's ball-screw knee.
+    /// Zhu & Thomas 2023's ball-screw knee.
     BallScrewKnee(BallScrewKnee),
-    /// Seed 003's two-slider cable-driven ankle (two joints, two motors),
+    /// Zhu & Thomas 2023's two-slider cable-driven ankle (two joints, two motors),
     /// in the paper's joints (q11, q12): map the FORREST preset's (pitch,
     /// roll) with [`ParallelAnkle::paper_from_preset`].
     ParallelAnkle(ParallelAnkle),
@@ -560,7 +560,7 @@ mod tests {
         let err = ankle.reflected_inertia_to(&[0.0, 0.0], &[1e-4, 1e-4], &mut [0.0; 2]);
         assert_eq!(err, Err(DriveError::Dimension { field: "out", expected: 4, got: 2 }));
 
-        let link = Drive::LinearLink(LinearLink::seed000_l12());
+        let link = Drive::LinearLink(LinearLink::virgala2022_l12());
         assert_eq!((link.actuator_effort(), link.joint_effort()), (EffortKind::Force, EffortKind::Force));
         let servo = Drive::Servo(ServoDrive::default());
         assert_eq!((servo.actuator_effort(), servo.joint_effort()), (EffortKind::Torque, EffortKind::Torque));

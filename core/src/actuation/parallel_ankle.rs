@@ -1,4 +1,4 @@
-//! Seed 003's two-slider cable-driven parallel ankle (FORREST, §3.3 and
+//! Zhu & Thomas 2023's two-slider cable-driven parallel ankle (FORREST, §3.3 and
 //! §4.3, eqs 10–17): two motors on the thigh pull cables that move two
 //! sliders along the calf through moving pulleys; each slider pushes a
 //! rod of length L whose other end is on the foot.
@@ -36,7 +36,7 @@
 //! spring through the pulley, so the joint stiffness is
 //! `K = Jᵀ diag(k_slider) J` (eq 17's k11 is K₁₁).
 //!
-//! **Readings of the paper** (DESIGN.md "Known problems in the papers"):
+//! **Readings of the paper** (all readings of the papers: docs/papers.md):
 //! - §4.3 says A is on the calf and B on the foot; eq 11 rotates A with the
 //!   ankle, so A is on the foot and B on the slider, as used here.
 //! - Eq 12's "the calculation of z_B2* was identical" means x_B2*.
@@ -123,7 +123,7 @@ const ROD_TOLERANCE: f64 = 1e-9;
 /// |det J| below this fraction of ‖J‖²_F counts as singular.
 const DET_TOLERANCE: f64 = 1e-9;
 
-/// The ankle drive's parameters. [`Default`] is FORREST (seed 003) with
+/// The ankle drive's parameters. [`Default`] is FORREST with
 /// the documented defaults for what the paper does not give.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AnkleParams {
@@ -201,7 +201,7 @@ impl AnkleMotorLimits {
     }
 }
 
-/// What the ankle can do at one pose: seed 003's Figs. 10 and 11 as data.
+/// What the ankle can do at one pose: Zhu & Thomas 2023's Figs. 10 and 11 as data.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AnkleCapability {
     /// (τ11, τ12) \[N·m\] with both motors at peak torque, same direction
@@ -617,7 +617,7 @@ impl ParallelAnkle {
         Ok(g.transpose() * Matrix2::from_diagonal(&Vector2::from(rotor_inertia)) * g)
     }
 
-    /// Seed 003's Figs. 10–11 at one pose: the joint torques with both
+    /// Zhu & Thomas 2023's Figs. 10–11 at one pose: the joint torques with both
     /// motors at peak torque, motoring, in the same and in opposite
     /// directions, and the joint speeds with both at peak speed.
     pub fn capability(&self, q: [f64; 2], motor: AnkleMotorLimits) -> Result<AnkleCapability, DriveError> {

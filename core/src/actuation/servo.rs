@@ -1,4 +1,4 @@
-//! A hobby servo driving its joint directly (seed 000's HS-645MG ankle
+//! A hobby servo driving its joint directly (Virgala et al. 2022's HS-645MG ankle
 //! joints and HS-82MG foot pads): the servo horn is the joint.
 //!
 //! ```text
@@ -64,7 +64,7 @@ impl ServoDrive {
 mod tests {
     use super::*;
 
-    /// Seed 000 §7: the HS-645MG's largest load is 585 N·mm = 0.585 N·m; a
+    /// Virgala et al. 2022 §7: the HS-645MG's largest load is 585 N·mm = 0.585 N·m; a
     /// direct servo sees exactly that, at the joint's speed, with the
     /// angle shifted by the mounting offset (0.2 rad here); the inverse
     /// map gives the joint back.

@@ -22,7 +22,7 @@
 //!   of time the actuator moves (|v| above 1 % of its no-load speed) ≤ the
 //!   limit;
 //! - **holding** (self-locking actuators): while it is still, the load stays
-//!   below the back-drive force, so it holds without power (seed 000: the
+//!   below the back-drive force, so it holds without power (Virgala et al. 2022: the
 //!   L12 holds its position unpowered).
 //!
 //! The margin of a check is the safety factor achieved, available /
@@ -368,11 +368,11 @@ mod tests {
         SizingSettings { safety_factor: sf, supply_v: Some(6.0), dt: 0.01 }
     }
 
-    /// Seed 000 §7: the HS-645MG needs 585 N·mm; at 6 V it gives 9.6 kg·cm
+    /// Virgala et al. 2022 §7: the HS-645MG needs 585 N·mm; at 6 V it gives 9.6 kg·cm
     /// = 941.4 N·mm (the paper rounds to 942): it passes with a safety
     /// factor of 941.4 / 585 = 1.609, so at S = 1.6 and fails at S = 1.7.
     #[test]
-    fn seed000_hs645mg_holds_the_ankle() {
+    fn virgala2022_hs645mg_holds_the_ankle() {
         let a = find("hitec_hs645mg").unwrap();
         let effort = [0.2, 0.585, 0.4];
         let speed = [0.0; 3];
@@ -384,11 +384,11 @@ mod tests {
         assert_eq!(size(a, &effort, &speed, &settings(1.7)).overall, Verdict::Fail);
     }
 
-    /// Seed 000: the L12 needs 12 N of its 24.5 N (safety factor 2.04), and
+    /// Virgala et al. 2022: the L12 needs 12 N of its 24.5 N (safety factor 2.04), and
     /// the HS-82MG 28.5 N·mm of its 3.4 kg·cm = 333.4 N·mm (11.7).
     #[test]
-    fn seed000_l12_and_hs82mg_verdicts() {
-        let l12 = find("firgelli_l12_seed000").unwrap();
+    fn virgala2022_l12_and_hs82mg_verdicts() {
+        let l12 = find("firgelli_l12_virgala2022").unwrap();
         let r = size(l12, &[5.0, 12.0], &[0.0, 0.0], &settings(1.0));
         assert!((r.checks[0].margin.unwrap() - 24.5 / 12.0).abs() < 1e-12);
         assert_eq!(r.overall, Verdict::Pass);

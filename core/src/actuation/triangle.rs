@@ -1,7 +1,7 @@
 //! The planar triangle a linear element makes with a revolute joint: the
 //! joint O at the origin, a point P fixed on the parent link and a point C
 //! on the child, at `C*(q) = R(q) C` (R counter-clockwise). The knee's
-//! ball screw (seed 003 eqs 1–9: P = A, C = B) and a linear actuator on a
+//! ball screw (Zhu & Thomas 2023 eqs 1–9: P = A, C = B) and a linear actuator on a
 //! link share it.
 //!
 //! ```text
@@ -155,7 +155,7 @@ impl Triangle {
 }
 
 /// The height of the triangle O–P–C* over the side P–C* by Heron's formula
-/// (seed 003 eq 5): `h = 2η/ℓ`, `η = √(s(s − |OP|)(s − |OC*|)(s − ℓ))`,
+/// (Zhu & Thomas 2023 eq 5): `h = 2η/ℓ`, `η = √(s(s − |OP|)(s − |OC*|)(s − ℓ))`,
 /// evaluated in Kahan's ordering (sides sorted, brackets as below) so
 /// that thin triangles near a dead centre keep their digits; the product
 /// is clamped at 0 against round-off. 0 when ℓ = 0.

@@ -50,7 +50,7 @@ pub enum ActuatorSpec {
         sources: Vec<SourceSpec>,
     },
     /// A joint's whole drive rated at the joint by a maximum torque and a
-    /// maximum speed (seed 003 Table 2).
+    /// maximum speed (Zhu & Thomas 2023 Table 2).
     JointDrive {
         /// Identifier, unique in the catalogue.
         id: String,

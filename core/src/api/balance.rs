@@ -72,7 +72,7 @@ pub struct StaticRequest {
     /// Slope angle φ (rad) in the walking direction, |φ| < π/2: φ > 0
     /// walks uphill (gravity in the slope frame is g (−sin φ, 0, −cos φ)).
     pub slope_rad: f64,
-    /// Friction coefficient, in (0, 10], default 0.8 (seed 000: rubber on dry concrete).
+    /// Friction coefficient, in (0, 10], default 0.8 (Virgala et al. 2022: rubber on dry concrete).
     #[serde(default = "default_mu")]
     pub mu: f64,
 }
@@ -103,7 +103,7 @@ pub struct StaticResponse {
     pub margin_m: f64,
     /// The nearest support-polygon edge (its two end points, m).
     pub nearest_edge_m: [[f64; 2]; 2],
-    /// Seed 000 eq 55: the shift x_N = h tan φ (along +x) the CoG needs to stay over the same point (m).
+    /// Virgala et al. 2022 eq 55: the shift x_N = h tan φ (along +x) the CoG needs to stay over the same point (m).
     pub cog_shift_m: f64,
     /// The slope at which the pose tips forward (rad), if it can tip along x.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -277,7 +277,7 @@ pub struct PushRequest {
     pub plan: Box<GaitPlanRequest>,
     /// The push.
     pub push: PushIn,
-    /// Capture-point feedback gain k (1/s) of seed 003 eq 49; default 3ω.
+    /// Capture-point feedback gain k (1/s) of Zhu & Thomas 2023 eq 49; default 3ω.
     #[serde(default)]
     pub gain_per_s: Option<f64>,
     /// Mass (kg), default the robot's total mass.

@@ -1,5 +1,5 @@
 //! `POST /v1/kinematics/com-ik`: a CoM target (or a trajectory of them)
-//! and both sole poses → joint angles, by seed 001's CCGD or Newton.
+//! and both sole poses → joint angles, by Şanlıtürk & Kocabaş 2024's CCGD or Newton.
 
 use super::cancel::cancelled;
 use super::gait::{ComIkIn, ComIkMethodIn};

@@ -1,7 +1,7 @@
 //! Drives on the wire, and `POST /v1/drives/evaluate`: a drive model over
 //! a range of joint angles — its ratio, the joint torque and speed an
 //! actuator's limits give through it, and for the ball-screw knee the lever
-//! arm and stiffness of seed 003 eqs 5–8 (Fig. 8); for the parallel ankle
+//! arm and stiffness of Zhu & Thomas 2023 eqs 5–8 (Fig. 8); for the parallel ankle
 //! a grid of poses with reach, slider positions and capability (Figs.
 //! 10–11).
 //!
@@ -53,7 +53,7 @@ impl EfficiencySpec {
 #[serde(tag = "type", rename_all = "snake_case", deny_unknown_fields)]
 pub enum DriveSpec {
     /// The actuator is the joint: a hobby servo's horn, or a joint drive
-    /// rated at the joint (seed 003 Table 2).
+    /// rated at the joint (Zhu & Thomas 2023 Table 2).
     Direct {
         /// Joint position at the actuator's zero (rad), default 0.
         #[serde(default)]
@@ -67,7 +67,7 @@ pub enum DriveSpec {
         #[serde(default)]
         efficiency: Option<EfficiencySpec>,
     },
-    /// Seed 003's ball-screw knee (eqs 1–9; knee frame: axis at the
+    /// Zhu & Thomas 2023's ball-screw knee (eqs 1–9; knee frame: axis at the
     /// origin, thigh fixed); every field defaults to FORREST's.
     BallScrewKnee {
         /// Thigh pivot A (m), default (0.235, 0.065).
@@ -95,7 +95,7 @@ pub enum DriveSpec {
         #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         screw_length_range_m: Option<[f64; 2]>,
     },
-    /// Seed 003's two-slider parallel ankle (eqs 10–17) on two joints
+    /// Zhu & Thomas 2023's two-slider parallel ankle (eqs 10–17) on two joints
     /// (pitch, roll); every field defaults to FORREST's.
     ParallelAnkle {
         /// Rod ends on the foot, A1 and A2, in the ankle frame at q = 0 (m).
@@ -133,9 +133,9 @@ pub enum DriveSpec {
         #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
         joint_signs: Option<[f64; 2]>,
     },
-    /// A linear actuator on a prismatic joint or pinned across a revolute one (seed 000).
+    /// A linear actuator on a prismatic joint or pinned across a revolute one.
     LinearLink {
-        /// How it meets the joint; default prismatic with zero extension at q = 0 (seed 000's v_L).
+        /// How it meets the joint; default prismatic with zero extension at q = 0 (Virgala et al. 2022's v_L).
         #[serde(default)]
         geometry: Option<LinkGeometrySpec>,
         /// Stroke (m), default 0.1 (the L12-100).
@@ -356,7 +356,7 @@ impl DriveSpec {
                 )
             }
             DriveSpec::LinearLink { geometry, stroke_m, efficiency } => {
-                let d = LinearLinkParams::seed000_l12();
+                let d = LinearLinkParams::virgala2022_l12();
                 let geometry = match *geometry {
                     None => d.geometry,
                     Some(LinkGeometrySpec::Prismatic { extension_at_zero_m }) => {
@@ -785,7 +785,7 @@ mod tests {
         evaluate_drive(serde_json::from_value(v).unwrap(), &Ctx::detached())
     }
 
-    /// Seed 003 Fig. 8 through the API: the ideal FORREST knee with the
+    /// Zhu & Thomas 2023 Fig. 8 through the API: the ideal FORREST knee with the
     /// motor Table 2 implies (1.204 N·m, 267.9 rad/s) peaks at 195 N·m and
     /// its slowest 1.6546 rad/s at −60.45°, stiffness k_s h*² = 786 N·m/rad.
     #[test]

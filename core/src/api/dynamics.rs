@@ -1,7 +1,7 @@
 //! `POST /v1/dynamics/inverse`: the joint torques a motion needs, the
 //! ground wrench on each foot and each foot's CoP
 //! ([`crate::dynamics::inverse`]: floating-base RNEA with the contact
-//! wrenches of seed 003 eqs 54–56).
+//! wrenches of Zhu & Thomas 2023 eqs 54–56).
 
 use super::Ctx;
 use super::cancel::{Cancel, cancelled};
@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ContactIn {
-    /// Friction coefficient μ, in (0, 10], default 0.8 (seed 003 §7.2).
+    /// Friction coefficient μ, in (0, 10], default 0.8 (Zhu & Thomas 2023 §7.2).
     #[serde(default)]
     pub friction: Option<f64>,
     /// Least normal force on a foot in double support (N, ≥ 0), default 5.

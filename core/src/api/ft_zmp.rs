@@ -68,7 +68,7 @@ pub struct FtSetup {
     #[serde(default = "default_threshold")]
     pub threshold_n: f64,
     /// Friction coefficient for the friction-cone check, in (0, 10] (none
-    /// if omitted; seed 000 uses 0.8, rubber on dry concrete).
+    /// if omitted; Virgala et al. 2022 uses 0.8, rubber on dry concrete).
     #[serde(default)]
     pub mu: Option<f64>,
     /// Sample period (s), in (0, 1], default 0.005.

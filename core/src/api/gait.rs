@@ -52,7 +52,7 @@ pub struct WalkIn {
     pub single_support_s: f64,
     /// Double-support duration between steps (s), > 0.
     pub double_support_s: f64,
-    /// The foot that swings first (default right, as in seed 001).
+    /// The foot that swings first (default right, as in Şanlıtürk & Kocabaş 2024).
     #[serde(default = "default_first_swing")]
     pub first_swing: SideName,
     /// Double support before the first step (s), default 1.
@@ -145,7 +145,7 @@ pub enum GeneratorIn {
     /// Englsberger et al. 2011: constant ZMP per step, capture point
     /// planned backwards, CoM from the capture point.
     CapturePoint,
-    /// Seed 003's extended capture point (three-phase ZMP per step).
+    /// Zhu & Thomas 2023's extended capture point (three-phase ZMP per step).
     ExtendedCapturePoint {
         /// T1, the ZMP ramp at the start of each single support (s);
         /// default the double-support duration, capped at half the single support.
@@ -221,7 +221,7 @@ fn default_qp_jerk_weight() -> f64 {
 pub enum ComIkMethodIn {
     /// Newton on the pelvis position with the exact CoM Jacobian (default tolerance 1e-9 m).
     Newton,
-    /// Seed 001's Converging CoG Difference (step a and tolerance ε, defaults 0.001 m).
+    /// Şanlıtürk & Kocabaş 2024's Converging CoG Difference (step a and tolerance ε, defaults 0.001 m).
     Ccgd,
 }
 
@@ -539,7 +539,7 @@ pub struct TransferOut {
     pub t_end_s: f64,
     /// P0 (m).
     pub p0_m: [f64; 2],
-    /// P1 from seed 003 eq 48 (m).
+    /// P1 from Zhu & Thomas 2023 eq 48 (m).
     pub p1_m: [f64; 2],
     /// P2 (m).
     pub p2_m: [f64; 2],

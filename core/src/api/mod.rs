@@ -1,6 +1,6 @@
 //! The wire contract: the only serializable types of gaitlab, and one pure
 //! function per API operation. The server and the WASM bundle are thin
-//! shells around these functions (DESIGN.md, invariant 3), and both use
+//! shells around these functions (ARCHITECTURE.md, "server"), and both use
 //! [`json::call`] so that the same request gives the same bytes back.
 //!
 //! Every POST operation is `fn(request, &Ctx) -> Result<Response, Problem>`:
@@ -100,7 +100,7 @@ impl Warning {
 }
 
 /// Where wall-clock time comes from: core reads no clock itself
-/// (DESIGN.md, invariant 1), so the server and the WASM bundle pass theirs
+/// (ARCHITECTURE.md, "core"), so the server and the WASM bundle pass theirs
 /// to the operations that report a solve time.
 pub trait Clock {
     /// Seconds since an arbitrary fixed instant.

@@ -1,4 +1,4 @@
-//! `…/v1/parallelogram/…`: seed 000's parallelogram biped
+//! `…/v1/parallelogram/…`: Virgala et al. 2022's parallelogram biped
 //! ([`crate::parallelogram`]): the preset, the configuration solver, the
 //! forward kinematics, the static gait with its actuator loads and
 //! sizing, and the turn on the rotating pads.
@@ -93,7 +93,7 @@ pub struct MassesIn {
     pub ch_p: f64,
 }
 
-/// A parallelogram biped (seed 000 §5, Fig. 4): every number of it.
+/// A parallelogram biped (Virgala et al. 2022 §5, Fig. 4): every number of it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
@@ -273,7 +273,7 @@ fn infeasible_pointers(
     if found.is_empty() { vec![""] } else { found }
 }
 
-/// `two_pass` (seed 000 §6.2) or `exact`.
+/// `two_pass` (Virgala et al. 2022 §6.2) or `exact`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(rename_all = "snake_case")]
@@ -428,7 +428,7 @@ fn default_support() -> SideName {
     SideName::Left
 }
 
-/// Solve α, β, v_L, v_P so that the CoG projects on x_T (seed 000 §6).
+/// Solve α, β, v_L, v_P so that the CoG projects on x_T (Virgala et al. 2022 §6).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[cfg_attr(feature = "openapi", schema(example = json!({
@@ -673,7 +673,7 @@ pub struct ParallelogramActuatorsIn {
     #[serde(default)]
     pub ankle: Option<ActuatorRef>,
     /// The two linear actuators (v_L, v_P); default `actuonix_l12_100_50`
-    /// (the L12 with the paper's 56 g and 100 mm stroke; `firgelli_l12_seed000`
+    /// (the L12 with the paper's 56 g and 100 mm stroke; `firgelli_l12_virgala2022`
     /// is the paper's own 24.5 N rating).
     #[serde(default)]
     pub linear: Option<ActuatorRef>,
@@ -728,7 +728,7 @@ pub struct ParallelogramGaitRequest {
     /// `two_pass` (default) or `exact`.
     #[serde(default)]
     pub method: Option<MethodName>,
-    /// μ to check the friction the feet need against, in (0, 10]; default 0.8 (seed 000 §7.2).
+    /// μ to check the friction the feet need against, in (0, 10]; default 0.8 (Virgala et al. 2022 §7.2).
     #[serde(default)]
     pub friction_coefficient: Option<f64>,
     /// The actuators to size against; default the paper's.
@@ -1159,7 +1159,7 @@ enum TurnProfileInTwin {
 
 json::deserialize_internally_tagged!(TurnProfileIn, "type", TurnProfileInTwin);
 
-/// A turn on the rotating foot pad (seed 000 §7.1); every field has the
+/// A turn on the rotating foot pad (Virgala et al. 2022 §7.1); every field has the
 /// paper's case as its default (30° in 2 s on the right foot).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -1208,7 +1208,7 @@ pub struct ParallelogramTurnRequest {
     /// The pad's radius (m), for its grip; default 0.02.
     #[serde(default)]
     pub pad_radius_m: Option<f64>,
-    /// μ between pad and ground, in (0, 10]; default 0.8 (seed 000 §7.2).
+    /// μ between pad and ground, in (0, 10]; default 0.8 (Virgala et al. 2022 §7.2).
     #[serde(default)]
     pub friction_coefficient: Option<f64>,
     /// A yaw inertia about the pad axis (kg·m²) to use instead of the computed lower bound (a CAD value).

@@ -12,7 +12,7 @@
 //! actuator series.
 //!
 //! Which actuators fit which drive: a linear actuator needs a
-//! `linear_link`; a joint drive (rated at the joint, seed 003 Table 2)
+//! `linear_link`; a joint drive (rated at the joint, Zhu & Thomas 2023 Table 2)
 //! needs `direct`; a servo or motor fits any rotary drive.
 //!
 //! Recommendation: the lightest passing catalogue actuator of known mass
@@ -778,7 +778,7 @@ mod tests {
         g.reports[0].checks.iter().find(|c| c.check == name).unwrap()
     }
 
-    /// Seed 003's walk on FORREST against its own Table 2: the hip roll
+    /// Zhu & Thomas 2023's walk on FORREST against its own Table 2: the hip roll
     /// (107 N·m, 2.08 rad/s) carries it; the peak check's margin is
     /// 107 / (S · peak) with the peak of POST /v1/dynamics/inverse — the
     /// same motion, the same dynamics, so to round-off (1e-12).

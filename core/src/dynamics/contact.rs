@@ -21,9 +21,9 @@
 //! tangential force inside the friction pyramid. A motion that fails is not
 //! realisable as planned: the foot would tip or slip.
 //!
-//! # Double support: the QP of seed 003, eqs 54–56
+//! # Double support: the QP of Zhu & Thomas 2023, eqs 54–56
 //!
-//! Seed 003 (Zhu & Thomas, Robotics 2023, 12, 82, §6.2) distributes the
+//! Zhu & Thomas (Robotics 2023, 12, 82, §6.2) distributes the
 //! desired wrench over both feet by a quadratic program: per foot a force
 //! `f`, a yaw moment `τ_z` and a CoP `p` (eq 54, the horizontal moments about
 //! the CoP zero), minimising `(F_c^d − F_c^opt)ᵀ W (F_c^d − F_c^opt)` (eq 55)
@@ -101,7 +101,7 @@ use std::fmt;
 /// FORREST's weight) keeps a foot that is meant to be on the ground loaded,
 /// so its CoP is defined and it does not lift off in the model.
 pub const DEFAULT_MIN_NORMAL_FORCE: f64 = 5.0;
-/// Default friction coefficient: 0.8, rubber on dry concrete as seed 000
+/// Default friction coefficient: 0.8, rubber on dry concrete as Virgala et al. 2022
 /// takes it ([`RUBBER_ON_DRY_CONCRETE`]).
 pub const DEFAULT_FRICTION: f64 = RUBBER_ON_DRY_CONCRETE;
 /// Default number of facets of the inscribed friction pyramid.
@@ -123,7 +123,7 @@ pub const DEFAULT_FEASIBILITY_TOLERANCE: f64 = 1e-6;
 /// the scaled problem).
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
 /// Default interior-point iteration cap (Clarabel's default; these QPs take
-/// 6–11 on seed 003's walk on FORREST).
+/// 6–11 on Zhu & Thomas 2023's walk on FORREST).
 pub const DEFAULT_MAX_ITERATIONS: u32 = 200;
 
 /// Settings of the distribution (module doc).

@@ -13,13 +13,13 @@
 //!    ([`crate::dynamics::rnea::required_ground_wrench`]);
 //! 3. the feet in contact (from the support timeline) share it
 //!    ([`crate::dynamics::contact::distribute`]: the stance foot in single
-//!    support, the QP of seed 003 eqs 54–56 in double support);
+//!    support, the QP of Zhu & Thomas 2023 eqs 54–56 in double support);
 //! 4. floating-base RNEA's backward pass with those wrenches at the soles
 //!    ([`crate::dynamics::rnea_backward`]) gives the joint torques, and the
 //!    base wrench residual, which is zero (to round-off and the QP's
 //!    tolerance) when the feet supply the required wrench.
 //!
-//! This is seed 003's eq 58 (`τ = invdyn(q, q̇, q̈, F_l, F_r)`) with the
+//! This is Zhu & Thomas 2023's eq 58 (`τ = invdyn(q, q̇, q̈, F_l, F_r)`) with the
 //! contact wrenches from eqs 54–56, here open loop on a planned motion: the
 //! paper's Cartesian PD feedback (eq 52) and the acceleration resolution of
 //! eq 57 are a controller's business and not modelled.
@@ -354,7 +354,7 @@ pub(crate) mod tests {
     use crate::model::presets::preset;
     use nalgebra::{Isometry3, Matrix6xX, Translation3, UnitQuaternion, Vector6};
 
-    /// Seed 003's walk on FORREST (0.2 m steps, 0.24 m wide, 0.8 s single
+    /// Zhu & Thomas 2023's walk on FORREST (0.2 m steps, 0.24 m wide, 0.8 s single
     /// and 0.2 s double support, CoM at 0.70 m, extended capture point,
     /// Newton CoM IK at 200 Hz).
     pub(crate) fn forrest_walk(walk: &WalkParameters) -> (GaitPattern, JointTrajectory) {
@@ -435,7 +435,7 @@ pub(crate) mod tests {
         assert!(tau.iter().any(|t| t.abs() > 5.0), "the crouch loads the knees");
     }
 
-    /// End to end on seed 003's walk (4 steps here; the bench runs 8): the
+    /// End to end on Zhu & Thomas 2023's walk (4 steps here; the bench runs 8): the
     /// base residual stays at the QP's tolerance at every sample the feet can
     /// supply, Σ contact wrenches = Ṗ − M g⃗ (that is what a zero residual
     /// says), every realisable foot's CoP is inside its sole, and the peak

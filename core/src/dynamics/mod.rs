@@ -10,7 +10,7 @@
 //!   floating base with external wrenches, the base wrench residual and the
 //!   total wrench the ground must supply.
 //! - [`contact`]: that ground wrench split over the feet in contact (the
-//!   stance foot in single support, a small QP in double support; seed 003
+//!   stance foot in single support, a small QP in double support; Zhu & Thomas 2023
 //!   eqs 54–56), with each foot's CoP.
 //! - [`inverse`]: the pipeline for one sample and for a sampled trajectory:
 //!   ground wrench → feet → floating-base RNEA → joint torques.

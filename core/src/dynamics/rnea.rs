@@ -52,9 +52,9 @@
 //! wrench over the feet is [`crate::dynamics::contact`]; feeding the feet's
 //! shares back as external wrenches makes the residual vanish.
 //!
-//! # What is taken from seed 003
+//! # What is taken from Zhu & Thomas 2023
 //!
-//! Seed 003 (Zhu & Thomas, Robotics 2023, 12, 82), §4.4, writes the same
+//! Zhu & Thomas (Robotics 2023, 12, 82), §4.4, writes the same
 //! Newton–Euler recursion for FORREST: eqs 22–29 are the forward pass of
 //! `motion.rs` (angular velocity, the link-origin and CoM accelerations; the
 //! split of eqs 23, 26 into base-acceleration terms and the starred rest is
@@ -556,7 +556,7 @@ mod tests {
 
     /// Our RNEA against Pinocchio 4.1.0's on FORREST, which
     /// `tests/reference/pinocchio_forrest.py` builds independently from
-    /// seed 003's Table 4 (see its header for the readings and the
+    /// Zhu & Thomas 2023's Table 4 (see its header for the readings and the
     /// conventions). Per case: fixed-base RNEA and generalised gravity, and
     /// free-flyer RNEA without and with external wrenches at both soles.
     ///

@@ -1,6 +1,6 @@
 //! `capture_point`: the "traditional" capture-point generator (Englsberger
 //! et al. 2011, "Bipedal walking control based on Capture Point dynamics";
-//! seed 003 compares against it).
+//! Zhu & Thomas 2023 compares against it).
 //!
 //! The ZMP is constant per step: at the midpoint of the initial sole
 //! centres during the initial double support; on the stance sole's centre
@@ -11,7 +11,7 @@
 //! The capture point ξ is planned **backwards** from the end, where it
 //! rests on the final ZMP: over a piece of duration T with constant ZMP p,
 //! `ξ_start = p + (ξ_end − p) e^{−ωT}` (the solution of ξ̇ = ω(ξ − p)).
-//! The CoM follows from `ẋ = −ω (x − ξ)` (seed 003 eq 41) starting at the
+//! The CoM follows from `ẋ = −ω (x − ξ)` (Zhu & Thomas 2023 eq 41) starting at the
 //! midpoint of the initial sole centres: its initial velocity is
 //! ω(ξ(0) − x(0)), generally not zero — the traditional generator does not
 //! start from rest (reported in the diagnostics). Because ẋ = −ω(x − ξ)

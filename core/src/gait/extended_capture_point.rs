@@ -1,4 +1,4 @@
-//! `extended_capture_point`: seed 003's extended capture-point generator
+//! `extended_capture_point`: Zhu & Thomas 2023's extended capture-point generator
 //! (Zhu & Thomas 2023, §5, eqs 37–48).
 //!
 //! The walk is a chain of transfers of the ZMP and the capture point from

@@ -169,9 +169,9 @@ pub struct WalkParameters {
 impl WalkParameters {
     /// A straight walk of `steps` steps of `length` \[m\] with the feet
     /// `width` \[m\] apart, with the timing the examples use where the
-    /// papers give none: 0.8 s single and 0.2 s double support (seed 003's
+    /// papers give none: 0.8 s single and 0.2 s double support (Zhu & Thomas 2023's
     /// 1 s per step), 1 s of double support at both ends, right foot first
-    /// (seed 001).
+    ///.
     pub fn straight(steps: usize, length: f64, width: f64) -> WalkParameters {
         WalkParameters {
             steps,

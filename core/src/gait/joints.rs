@@ -14,7 +14,7 @@
 //! with the second-order one-sided formulas at the ends
 //! (`q̇_0 = (−3q_0 + 4q_1 − q_2) / 2dt`, `q̈_0 = (2q_0 − 5q_1 + 4q_2 − q_3) / dt²`).
 //! Differences amplify the IK's tolerance: with `ccgd`'s 1 mm the rates
-//! are noisy (on seed 001's walk, knee accelerations of ≈ 11,000 °/s²
+//! are noisy (on Şanlıtürk & Kocabaş 2024's walk, knee accelerations of ≈ 11,000 °/s²
 //! against ≈ 4,000 °/s² with `newton` at 1e-9 m) — use `newton` for
 //! velocities, accelerations and anything computed from them.
 
@@ -30,7 +30,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 /// Which CoM IK method, with its settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum ComIkSettings {
-    /// Seed 001's Converging CoG Difference.
+    /// Şanlıtürk & Kocabaş 2024's Converging CoG Difference.
     Ccgd(CcgdConfig),
     /// Newton with the exact Jacobian.
     Newton(NewtonConfig),
@@ -225,7 +225,7 @@ mod tests {
         }
     }
 
-    /// Seed 003's walk on FORREST (0.2 m steps, 1 s per step, CoM 0.70 m)
+    /// Zhu & Thomas 2023's walk on FORREST (0.2 m steps, 1 s per step, CoM 0.70 m)
     /// through the extended capture point and Newton CoM IK: at every
     /// sample FK of the joint angles puts the CoM on its target and both
     /// soles on their sampled poses to 1e-9 (Newton's tolerance; the feet

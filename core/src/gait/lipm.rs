@@ -1,5 +1,5 @@
 //! `lipm`: the 3D linear inverted pendulum with constant CoM height,
-//! solved in closed form per support phase (seed 001 eqs 12–14; Kajita et
+//! solved in closed form per support phase (Şanlıtürk & Kocabaş 2024 eqs 12–14; Kajita et
 //! al. 2001, "The 3D linear inverted pendulum mode").
 //!
 //! The ZMP follows the reference of [`super::reference`] on the given

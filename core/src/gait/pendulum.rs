@@ -9,10 +9,10 @@
 //! `ẋ(τ) = k + (x₀ − p₀) ω sinh ωτ + (v₀ − k) cosh ωτ`,
 //! `ẍ(τ) = ω² (x(τ) − p(τ))`,
 //!
-//! (seed 001 eqs 12–13 with a moving ZMP; seed 003 eq 45 is this with
+//! (Şanlıtürk & Kocabaş 2024 eqs 12–13 with a moving ZMP; Zhu & Thomas 2023 eq 45 is this with
 //! phase-local time τ = t − t_phase). The capture point ξ = x + ẋ/ω obeys
 //! `ξ̇ = ω (ξ − p)`, so `ξ(τ) = p₀ + kτ + k/ω + (ξ₀ − p₀ − k/ω) e^{ωτ}`
-//! (seed 003 eq 46 with local time). The tests check both against a
+//! (Zhu & Thomas 2023 eq 46 with local time). The tests check both against a
 //! numerical integration.
 //!
 //! A [`Segment`] is this solution for both axes over a range of samples;

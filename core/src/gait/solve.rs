@@ -35,7 +35,7 @@ pub enum Generator {
     PreviewControl(PreviewParams),
     /// Englsberger 2011 traditional capture point ([`super::capture_point`]).
     CapturePoint,
-    /// Seed 003's extended capture point ([`super::extended_capture_point`]),
+    /// Zhu & Thomas 2023's extended capture point ([`super::extended_capture_point`]),
     /// with an optional initial CoM height \[m\].
     ExtendedCapturePoint(EcpParams, Option<f64>),
     /// The ZMP-constrained QP ([`super::zmp_qp`]).
@@ -304,9 +304,9 @@ mod tests {
     use crate::gait::footsteps::WalkParameters;
     use crate::model::presets::preset;
 
-    /// Seed 001's walk: 6 steps of 0.3 m, 0.065 m width, CoG 0.45 m, step
+    /// Şanlıtürk & Kocabaş 2024's walk: 6 steps of 0.3 m, 0.065 m width, CoG 0.45 m, step
     /// height 0.075 m (timing not given: 0.8 s single, 0.2 s double support).
-    fn seed001_walk() -> WalkParameters {
+    fn itu_walk() -> WalkParameters {
         WalkParameters::straight(6, 0.3, 0.065)
     }
 
@@ -316,7 +316,7 @@ mod tests {
 
     fn solve_itu(generator: Generator) -> SolvedGait {
         let model = preset("itu-biped").unwrap();
-        solve(model, &seed001_walk().plan(), &settings(generator), Cancel::never()).unwrap()
+        solve(model, &itu_walk().plan(), &settings(generator), Cancel::never()).unwrap()
     }
 
     /// The QP keeps every implied ZMP inside its support polygon shrunk by
@@ -381,7 +381,7 @@ mod tests {
     #[test]
     fn unreachable_steps_and_heights_are_errors() {
         let model = preset("itu-biped").unwrap();
-        let mut long = seed001_walk();
+        let mut long = itu_walk();
         long.step_length = 1.5;
         assert!(matches!(
             solve(model, &long.plan(), &settings(Generator::CapturePoint), Cancel::never()),
@@ -389,7 +389,7 @@ mod tests {
         ));
         let mut s = settings(Generator::CapturePoint);
         s.com_height = 2.0;
-        assert!(matches!(solve(model, &seed001_walk().plan(), &s, Cancel::never()), Err(GaitError::ComHeight { .. })));
+        assert!(matches!(solve(model, &itu_walk().plan(), &s, Cancel::never()), Err(GaitError::ComHeight { .. })));
     }
 
     /// The LIPM boundary conditions: at rest at the first and the last
@@ -414,7 +414,7 @@ mod tests {
     #[test]
     fn lipm_mid_walk_is_the_walking_primitive() {
         let model = preset("itu-biped").unwrap();
-        let walk = WalkParameters { steps: 20, ..seed001_walk() };
+        let walk = WalkParameters { steps: 20, ..itu_walk() };
         let s = solve(model, &walk.plan(), &settings(Generator::Lipm), Cancel::never()).unwrap();
         let k = 10;
         let phase = s.pattern.timeline.phases[2 * k + 1];

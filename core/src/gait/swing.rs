@@ -5,7 +5,7 @@
 //! - horizontal position and yaw: `start + (target − start)·s(τ)` with the
 //!   quintic `s = 10τ³ − 15τ⁴ + 6τ⁵` (s′ = s″ = 0 at both ends);
 //! - height: `z = 64 h τ³ (1 − τ)³`, zero with zero velocity and
-//!   acceleration at lift-off and touch-down, apex h at τ = ½ (seed 001:
+//!   acceleration at lift-off and touch-down, apex h at τ = ½ (Şanlıtürk & Kocabaş 2024:
 //!   h = 0.075 m);
 //! - yaw is interpolated along the shorter way round.
 //!

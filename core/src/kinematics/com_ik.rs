@@ -12,7 +12,7 @@
 //! allocated per call: the scratch (a [`Data`]) lives in [`ComIk`], the 6 × 6
 //! and 3 × 3 Jacobian blocks on the stack.
 //!
-//! # `ccgd`: seed 001's Converging CoG Difference algorithm (section 2.6)
+//! # `ccgd`: Şanlıtürk & Kocabaş 2024's Converging CoG Difference algorithm (section 2.6)
 //!
 //! As published (eqs 18–20, Table 2): solve both legs at the current pelvis,
 //! compute the CoG (eq 17, [`center_of_mass`]), `G_error = G_ref − G_robot`
@@ -24,7 +24,7 @@
 //!   12 places the other hip at `∓2 [0 y₀ 0]` from it, then lines 22–24 swap
 //!   the fixed and moving indices every iteration. With a rigid pelvis of
 //!   fixed orientation both hips move by the same `a·Ĝ`, so this is a pelvis
-//!   translation and the swap changes nothing (DESIGN.md; the test
+//!   translation and the swap changes nothing (docs/papers.md; the test
 //!   `table_2_literally_gives_the_same_iterates` replays Table 2 hip by hip
 //!   and finds the same iterates to round-off). Line 12's offset is written
 //!   in world axes; it is right only with zero yaw (the pelvis frame's y axis
@@ -125,7 +125,7 @@ impl ComIkTarget {
     }
 }
 
-/// Parameters of [`ComIk::ccgd`] (seed 001, Table 3).
+/// Parameters of [`ComIk::ccgd`] (Şanlıtürk & Kocabaş 2024, Table 3).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CcgdConfig {
     /// Pelvis step `a` per iteration \[m\]: 0.001 (Table 3).
@@ -208,7 +208,7 @@ pub enum SingularMatrix {
 /// Which CoM IK method.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ComIkMethod {
-    /// Seed 001's Converging CoG Difference.
+    /// Şanlıtürk & Kocabaş 2024's Converging CoG Difference.
     Ccgd,
     /// Newton with the exact Jacobian.
     Newton,
@@ -334,7 +334,7 @@ impl ComIk {
         &self.data
     }
 
-    /// Seed 001's CCGD (module doc): moves the base from `base_position` in
+    /// Şanlıtürk & Kocabaş 2024's CCGD (module doc): moves the base from `base_position` in
     /// steps of `config.step` until `|c − c*| < config.tolerance`, writing the
     /// legs' joints into `q` (length `model.nq()`; other joints are kept).
     ///
@@ -627,9 +627,9 @@ mod tests {
     }
 
     /// FORREST: standing straight its CoM is 0.7736 m above the soles, so
-    /// 0.75 m bends the knees (≈ 0.6 rad). ITU Biped: seed 001's CoG height
+    /// 0.75 m bends the knees (≈ 0.6 rad). ITU Biped: Şanlıtürk & Kocabaş 2024's CoG height
     /// 0.45 m, which the preset reaches with bent knees (standing straight
-    /// its CoG is 0.4724 m; see `seed_001_cog_height_is_reached_with_bent_knees`).
+    /// its CoG is 0.4724 m; see `sanliturk2024_cog_height_is_reached_with_bent_knees`).
     const STANCES: [Stance; 2] = [
         Stance { id: "forrest", hip_y: 0.12, com_z: 0.75, start: Vector3::new(0.0, 0.0, 0.88) },
         Stance { id: "itu-biped", hip_y: 0.0325, com_z: 0.45, start: Vector3::new(0.0, 0.0, 0.85) },
@@ -901,7 +901,7 @@ mod tests {
         }
     }
 
-    /// Seed 001's CoG height 0.45 m on the ITU Biped preset: reached with
+    /// Şanlıtürk & Kocabaş 2024's CoG height 0.45 m on the ITU Biped preset: reached with
     /// bent knees and the hips near the paper's 0.826 m (the preset's walking
     /// posture, hips at 0.826 m with the ankles under them, has its CoG at
     /// 0.45 m ± 1 mm and knees at 2 acos(0.756 / 0.84) = 0.902 rad; centring
@@ -909,7 +909,7 @@ mod tests {
     /// ± 0.1 rad). Above the straight-legged CoG (0.4916 m) both methods
     /// fail with typed errors and finite numbers.
     #[test]
-    fn seed_001_cog_height_is_reached_with_bent_knees() {
+    fn sanliturk2024_cog_height_is_reached_with_bent_knees() {
         let m = preset("itu-biped").unwrap();
         let stance = &STANCES[1];
         let mut ik = ComIk::new(m).unwrap();

@@ -1,10 +1,10 @@
 //! Inverse kinematics of one leg: the joint angles that put a sole frame on
 //! a target pose, for a given base pose.
 //!
-//! # Analytic solution (seed 001, section 2.2, eqs 5–10)
+//! # Analytic solution (Şanlıtürk & Kocabaş 2024, section 2.2, eqs 5–10)
 //!
 //! [`LegIk::new`] runs forward kinematics of the leg at q = 0 (base at the
-//! origin) and recognises the structure of seed 001's ITU Biped (and of
+//! origin) and recognises the structure of Şanlıtürk & Kocabaş 2024's ITU Biped (and of
 //! FORREST): six revolute joints whose axes, in the base frame, are
 //! `s₀ z, s₁ x, s₂ y, s₃ y, s₄ y, s₅ x` (hip yaw, hip roll, hip pitch, knee,
 //! ankle pitch, ankle roll) with signs `s_k = ±1`; the three hip axes meet in
@@ -21,7 +21,7 @@
 //! `E = T₀⁻¹ Tr(a)` the ankle frame (origin at the ankle point, axes of the
 //! base at q = 0) in the sole frame. Given the sole target in the base frame
 //! `T*`, the ankle frame is `W = T* E` and the hip seen from the ankle,
-//! in the ankle frame, is `r = R_Wᵀ (h − p_W)` with `D = |r|` (cf. seed 001:
+//! in the ankle frame, is `r = R_Wᵀ (h − p_W)` with `D = |r|` (cf. Şanlıtürk & Kocabaş 2024:
 //! "the transformation matrix from the ankle to the hip"):
 //!
 //! - **knee** (eq 5, *garbled in the text*, re-derived here from the law of
@@ -38,7 +38,7 @@
 //! The code evaluates these with the sines and cosines read off the geometry
 //! (`cos φ₃`, `sin φ₃` from the two factors of the law of cosines, `φ₄` as one
 //! atan2 of the difference of the two angles), so each joint angle costs one
-//! atan2 and no sin/cos. Seed 001 numbers the joints θ1…θ6 in eqs 5–10 for
+//! atan2 and no sin/cos. Şanlıtürk & Kocabaş 2024 numbers the joints θ1…θ6 in eqs 5–10 for
 //! Table 1's θ0…θ5 (its θ4 is the knee) and writes one-argument arctangents
 //! and a `−√` in eq 8, which fix a quadrant each; the atan2 forms above pick
 //! the same branches (hip roll within ±π/2, hip above the ankle in the ankle

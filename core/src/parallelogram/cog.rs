@@ -1,4 +1,4 @@
-//! Placing the CoG on flat ground (seed 000 eqs 49–54): α from the
+//! Placing the CoG on flat ground (Virgala et al. 2022 eqs 49–54): α from the
 //! desired CoG x-position x_T, then β, v_L, v_P by the IK.
 //!
 //! With the part CoGs of eqs 12–19 (see [`mod@super::forward`]) and

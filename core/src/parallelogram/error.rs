@@ -10,7 +10,7 @@
 
 use std::fmt;
 
-/// A named quantity of seed 000's model (the paper's symbol in
+/// A named quantity of Virgala et al. 2022's model (the paper's symbol in
 /// [`Quantity::symbol`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Quantity {

@@ -1,4 +1,4 @@
-//! Forward kinematics of the parallelogram biped on flat ground (seed 000
+//! Forward kinematics of the parallelogram biped on flat ground (Virgala et al. 2022
 //! eqs 1–19) and on a slope (eqs 20–38): every joint point, every part's
 //! CoG and the total CoG, in the ground frame g0 and in the gravity frame
 //! gG.

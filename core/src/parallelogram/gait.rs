@@ -1,4 +1,4 @@
-//! The static gait of seed 000 (§6.2 and §7, Fig. 10): the six phases of
+//! The static gait of Virgala et al. 2022 (§6.2 and §7, Fig. 10): the six phases of
 //! a step, generated from step length, step height, base height, slope
 //! and phase durations, solved for α, β, v_L, v_P at every sample so that
 //! the CoG's vertical projection stays where the phase wants it and the

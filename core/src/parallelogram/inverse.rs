@@ -1,4 +1,4 @@
-//! Inverse kinematics of the parallelogram biped (seed 000 eqs 39–48):
+//! Inverse kinematics of the parallelogram biped (Virgala et al. 2022 eqs 39–48):
 //! from the base height v_Z, the right sole centre (x_P, y_P) and α, the
 //! other coordinates β, v_L, v_P.
 //!

@@ -1,5 +1,5 @@
 //! The actuator loads of the parallelogram biped from static and
-//! quasi-static equilibrium (seed 000 §7: the paper takes them from a
+//! quasi-static equilibrium (Virgala et al. 2022 §7: the paper takes them from a
 //! SolidWorks Motion run; here they follow from the model by virtual
 //! work).
 //!
@@ -58,7 +58,7 @@
 //! The ground force on each foot in contact gives the friction a foot
 //! needs, |F_t|/F_n (on a slope at rest, tan(slope); in double support
 //! both feet need the same ratio, above);
-//! seed 000 §7.2 uses μ = 0.8 for rubber on dry concrete.
+//! Virgala et al. 2022 §7.2 uses μ = 0.8 for rubber on dry concrete.
 //!
 //! Units: N·m, N, m, rad, s. Allocates nothing.
 

@@ -1,4 +1,4 @@
-//! Seed 000's parallelogram biped (Virgala et al., *A Non-Anthropomorphic
+//! Virgala et al. 2022's parallelogram biped (Virgala et al., *A Non-Anthropomorphic
 //! Bipedal Walking Robot with a Vertically Stabilized Base*, Appl. Sci.
 //! 2022, 12, 4108, §4–§6, eqs 1–78): a planar walker whose two legs are
 //! parallelograms, each driven by a rotary actuator in its foot (α, β:
@@ -164,7 +164,7 @@
 //!   28.5 N·mm ([`mod@turn`]'s table).
 //!
 //! With the paper's own loads the sizing reproduces its verdicts (golden
-//! case `seed000_actuator_checks`); with ours, the HS-645MG passes with
+//! case `virgala2022_actuator_checks`); with ours, the HS-645MG passes with
 //! margin ×4 (the HS-82MG would do), and the L12-100-50 fails its 20 %
 //! duty cycle: in a static gait the linear actuators move about half the
 //! time (the paper does not check duty).

@@ -1,4 +1,4 @@
-//! The parallelogram biped's parameters (seed 000 §5, Fig. 4), their
+//! The parallelogram biped's parameters (Virgala et al. 2022 §5, Fig. 4), their
 //! validation, and a preset.
 //!
 //! # Parameters
@@ -71,14 +71,14 @@ use super::error::{ParallelogramError, ParameterProblem};
 use crate::actuation::linear_link::L12_STROKE_M;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 
-/// Mass of a Firgelli L12 linear actuator \[kg\] (seed 000 §7).
+/// Mass of a Firgelli L12 linear actuator \[kg\] (Virgala et al. 2022 §7).
 pub const L12_MASS_KG: f64 = 0.056;
-/// Mass of a Hitec HS-645MG servo \[kg\] (seed 000 §7).
+/// Mass of a Hitec HS-645MG servo \[kg\] (Virgala et al. 2022 §7).
 pub const HS645MG_MASS_KG: f64 = 0.055;
-/// Mass of a Hitec HS-82MG servo \[kg\] (seed 000 §7).
+/// Mass of a Hitec HS-82MG servo \[kg\] (Virgala et al. 2022 §7).
 pub const HS82MG_MASS_KG: f64 = 0.019;
 /// Mass of one Li-Pol 1600 mAh / 11.1 V battery \[kg\]; the robot has two
-/// (seed 000 §7).
+/// (Virgala et al. 2022 §7).
 pub const BATTERY_MASS_KG: f64 = 0.159;
 /// A standing base height for the preset \[m\]: v_L = v_P = n + l − v_Z =
 /// 50 mm, mid-stroke, with both legs vertical.

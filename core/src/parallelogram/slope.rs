@@ -1,4 +1,4 @@
-//! The stable configuration on a slope (seed 000 §6.1–6.2, eqs 55–78):
+//! The stable configuration on a slope (Virgala et al. 2022 §6.1–6.2, eqs 55–78):
 //! α, β, v_L, v_P such that the CoG's vertical projection falls on a
 //! desired point of the support sole, by the paper's two-pass method or
 //! by an exact solve.

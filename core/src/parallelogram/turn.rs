@@ -1,4 +1,4 @@
-//! Turning on the rotating foot pad (seed 000 §4 Fig. 2, §7.1 Figs 17–18):
+//! Turning on the rotating foot pad (Virgala et al. 2022 §4 Fig. 2, §7.1 Figs 17–18):
 //! the robot stands on one foot, the pad servo (Hitec HS-82MG) under that
 //! foot turns the foot relative to the pad, the pad stays on the ground, so
 //! the whole robot yaws; what torque the pad servo must give, and whether

@@ -17,7 +17,7 @@
 //! no meaning without a normal force). The normal defaults to world +z
 //! ([`friction_check_flat`]); on a slope, pass the slope normal.
 //!
-//! The friction coefficient is a parameter. Seed 000 (§7.2, the SolidWorks
+//! The friction coefficient is a parameter. Virgala et al. 2022 (§7.2, the SolidWorks
 //! Motion simulation of walking on an 8° slope) takes the static coefficient
 //! of rubber on dry concrete, 0.8 ([`RUBBER_ON_DRY_CONCRETE`]).
 //!
@@ -26,7 +26,7 @@
 use nalgebra::Vector3;
 use std::fmt;
 
-/// Static friction coefficient of rubber on dry concrete, as seed 000 uses
+/// Static friction coefficient of rubber on dry concrete, as Virgala et al. 2022 uses
 /// it for its inclined-plane simulation (§7.2, its ref. 42).
 pub const RUBBER_ON_DRY_CONCRETE: f64 = 0.8;
 

@@ -6,7 +6,7 @@
 //! A reading is the wrench `(f, τ)` of the **ground reaction on the foot**,
 //! carried to the sensor origin and written in sensor axes: `f` \[N\] is
 //! the force, `τ` \[N·m\] its moment about the sensor origin. The foot's
-//! own weight and inertia below the sensor are neglected (as seed 001
+//! own weight and inertia below the sensor are neglected (as Şanlıtürk & Kocabaş 2024
 //! does). A sensor that reports the opposite wrench (the leg's action on
 //! the foot) must be negated first, both `f` and `τ`: the CoP formulas are
 //! homogeneous and do not notice a common sign, but the contact test below
@@ -39,9 +39,9 @@
 //! the CoP is undefined and the result is [`FootLoad::Unloaded`], never a
 //! division by a tiny number.
 //!
-//! # Seed 001 eqs 15–16 and how they relate
+//! # Şanlıtürk & Kocabaş 2024 eqs 15–16 and how they relate
 //!
-//! Seed 001 (§2.4) has the sensor at the ankle with axes x′ along the leg
+//! Şanlıtürk & Kocabaş 2024 (§2.4) has the sensor at the ankle with axes x′ along the leg
 //! from the ankle towards the sole, z′ forward, and y′ = z′ × x′ (to the
 //! left, for a right-handed frame), the sole a distance `l3` below the
 //! sensor along x′:
@@ -60,7 +60,7 @@
 //! `p_z` (forward), `p_y = (M_z − l3 F_y′)/(−F_x′)` is eq 16's `p_y`, with
 //! no sign change (the test `paper_axes_reduce_to_eqs_15_16` checks it).
 //! The sole's normal force is `−F_x′` (x′ points into the ground), so a
-//! loaded foot reads `F_x′ < 0` in the paper's axes. [`cop_seed001`]
+//! loaded foot reads `F_x′ < 0` in the paper's axes. [`cop_sanliturk2024`]
 //! evaluates eqs 15–16 literally, in those axes.
 //!
 //! # Both feet: the ZMP
@@ -168,7 +168,7 @@ pub struct Zmp {
     pub loaded_feet: usize,
 }
 
-/// Seed 001's result in its sensor axes.
+/// Şanlıtürk & Kocabaş 2024's result in its sensor axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PaperCop {
     /// The CoP's coordinates in the sensor axes \[m\]: `p_y` (y′, left) and
@@ -242,13 +242,13 @@ fn non_finite(field: &'static str) -> FtZmpError {
     FtZmpError::NonFinite { sample: None, side: None, field }
 }
 
-/// Seed 001 eqs 15–16 as printed, in the paper's sensor axes (x′ along the
+/// Şanlıtürk & Kocabaş 2024 eqs 15–16 as printed, in the paper's sensor axes (x′ along the
 /// leg towards the sole, y′ left, z′ forward; see the module doc): `force`
 /// = (F_x, F_y, F_z) \[N\] and `moment` = (M_x, M_y, M_z) \[N·m\] of the
 /// ground reaction about the sensor origin, `l3` \[m\] the sensor's height
 /// above the sole. Unloaded when the normal force `−F_x` is below
 /// `threshold` \[N\].
-pub fn cop_seed001(force: [f64; 3], moment: [f64; 3], l3: f64, threshold: f64) -> Result<PaperCop, FtZmpError> {
+pub fn cop_sanliturk2024(force: [f64; 3], moment: [f64; 3], l3: f64, threshold: f64) -> Result<PaperCop, FtZmpError> {
     check_threshold(threshold)?;
     if !force.iter().all(|x| x.is_finite()) {
         return Err(non_finite("force"));
@@ -486,7 +486,7 @@ mod tests {
     #[test]
     fn eqs_15_16_by_hand() {
         let PaperCop::Loaded { p_y, p_z } =
-            cop_seed001([-300.0, 6.0, -9.0], [0.4, 12.0, -3.0], 0.1, DEFAULT_CONTACT_THRESHOLD).unwrap()
+            cop_sanliturk2024([-300.0, 6.0, -9.0], [0.4, 12.0, -3.0], 0.1, DEFAULT_CONTACT_THRESHOLD).unwrap()
         else {
             panic!("unloaded")
         };
@@ -494,7 +494,7 @@ mod tests {
         // The same reading with the sign of the paper's x′ flipped (a
         // pulling ground) is no contact, not a CoP.
         assert_eq!(
-            cop_seed001([300.0, 6.0, -9.0], [0.4, 12.0, -3.0], 0.1, 1.0),
+            cop_sanliturk2024([300.0, 6.0, -9.0], [0.4, 12.0, -3.0], 0.1, 1.0),
             Ok(PaperCop::Unloaded { normal_force: -300.0 })
         );
     }
@@ -523,7 +523,8 @@ mod tests {
             // In sensor axes the normal force is −F_x′.
             assert!((w.force.x + force.z).abs() < 1e-12);
             let general = loaded(foot_cop(&sensor, &w, 1.0).unwrap());
-            let PaperCop::Loaded { p_y, p_z } = cop_seed001(w.force.into(), w.torque.into(), l3, 1.0).unwrap() else {
+            let PaperCop::Loaded { p_y, p_z } = cop_sanliturk2024(w.force.into(), w.torque.into(), l3, 1.0).unwrap()
+            else {
                 panic!("unloaded")
             };
             assert!((general.point.x - p_z).abs() < 1e-14 && (general.point.y - p_y).abs() < 1e-14);

@@ -1,13 +1,13 @@
 //! Static stability on an inclined plane: the centre of gravity (CoG)
 //! projected along gravity into the support polygon on a slope of angle φ
 //! in the walking direction, the slopes at which the pose tips over or
-//! slips, and seed 000's CoG shift (eq 55).
+//! slips, and Virgala et al. 2022's CoG shift (eq 55).
 //!
 //! # Frames and the sign of φ
 //!
 //! Everything is in the **slope frame**: x along the slope in the walking
 //! direction, y to the left along the slope, z normal to the slope, the
-//! soles on z = 0. The slope tilts about y only (seed 000's "inclination of
+//! soles on z = 0. The slope tilts about y only (Virgala et al. 2022's "inclination of
 //! the plane in the walking direction"). **φ > 0 is walking uphill**: the
 //! slope frame is the world rotated by −φ about world y, its x axis points
 //! up the slope, and gravity in the slope frame is
@@ -16,7 +16,7 @@
 //! ĝ = (−sin φ, 0, −cos φ)   (unit; magnitude g plays no part in static stability)
 //! ```
 //!
-//! Seed 000 leaves the sign undefined: its eq 20 rotates the slope frame g0
+//! Virgala et al. 2022 leaves the sign undefined: its eq 20 rotates the slope frame g0
 //! by −φ about the gravity-aligned gG, so for its φ > 0 the g0 x axis points
 //! downhill, while §7 calls its +8° slope "uphill". Here the paper's φ is
 //! our −φ. The paper is planar with x forward and y normal to the slope (and
@@ -27,7 +27,7 @@
 //! - The projection of the CoG `c = (x_c, y_c, h)` (h > 0 its height above
 //!   the slope) along ĝ onto z = 0: `p = (x_c − h tan φ, y_c)`.
 //! - Its signed margin in the support polygon (the convex hull of the given
-//!   points) with [`margin`]: seed 000 §6's "degree of static stability",
+//!   points) with [`margin`]: Virgala et al. 2022 §6's "degree of static stability",
 //!   the smallest distance of the projection from the boundary.
 //! - Eq 55's shift: `x_N = y_T tan φ_paper` with `y_T = h` is how far the
 //!   slope moves the projection along the paper's x (downhill for its
@@ -72,7 +72,7 @@ pub struct InclineInput<'a> {
     pub support: &'a [Point2<f64>],
     /// Slope angle φ \[rad\], > 0 walking uphill, |φ| < π/2.
     pub slope: f64,
-    /// Static friction coefficient μ, > 0 (seed 000: 0.8,
+    /// Static friction coefficient μ, > 0 (Virgala et al. 2022: 0.8,
     /// [`super::friction::RUBBER_ON_DRY_CONCRETE`]).
     pub friction: f64,
 }
@@ -340,14 +340,14 @@ mod tests {
     }
 
     /// Eq 55 against the paper's own rotation (eq 20): with h = y_T = 0.3 m
-    /// on seed 000's 8° slope (φ_paper = 8° = 0.13963 rad, downhill in its
+    /// on Virgala et al. 2022's 8° slope (φ_paper = 8° = 0.13963 rad, downhill in its
     /// eq 20 reading; ours φ = −φ_paper), x_N = 0.3 tan 8° = 0.0421623 m.
     /// Projecting the paper's CoG (x_T, y_T) along gravity rotated into g0
     /// by eq 20's matrix lands at x_T + x_N, our projection; moving the CoG
     /// by our cog_shift (= −x_N) puts it back over x_T. 1e-15 m.
     #[test]
     fn eq_55_numerically() {
-        let phi_paper: f64 = 0.13962634015954636; // seed 000 §7.2 slope, 8° in radians
+        let phi_paper: f64 = 0.13962634015954636; // Virgala et al. 2022 §7.2 slope, 8° in radians
         let (x_t, y_t) = (0.02, 0.3);
         let x_n = y_t * phi_paper.tan();
         assert!((x_n - 0.04216225041071744).abs() < 1e-15);

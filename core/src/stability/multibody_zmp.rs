@@ -75,7 +75,7 @@
 //!
 //! # What it shows for FORREST
 //!
-//! On seed 003's walk (0.2 m steps, 0.24 m wide, 1 s per step, CoM at
+//! On Zhu & Thomas 2023's walk (0.2 m steps, 0.24 m wide, 1 s per step, CoM at
 //! 0.70 m, extended capture point, Newton CoM IK at 200 Hz) the multibody
 //! ZMP is up to 5.6 cm from the plan's cart-table ZMP (RMS 2.2 cm over 4
 //! steps, 2.7 cm over 8), mid swing; all but ≈ 1 mm of it is the rate of the
@@ -777,7 +777,7 @@ mod tests {
         }
     }
 
-    /// (e) Seed 003's walk on FORREST (4 steps of 0.2 m, 0.24 m wide, 1 s
+    /// (e) Zhu & Thomas 2023's walk on FORREST (4 steps of 0.2 m, 0.24 m wide, 1 s
     /// per step, CoM at 0.70 m, extended capture point, Newton CoM IK at
     /// 200 Hz): the multibody ZMP of the joint motion against the plan's
     /// cart-table ZMP (`zmp_implied`). FORREST's legs carry 28 of its

@@ -1,12 +1,12 @@
 //! Push test of a plan: the linear inverted pendulum (LIPM) follows a
-//! walking plan under seed 003's capture-point control with the ZMP held
+//! walking plan under Zhu & Thomas 2023's capture-point control with the ZMP held
 //! inside the support polygon; a push (an impulse) hits it at one sample.
 //! Does it recover, how long is the ZMP saturated, and what is the largest
 //! push it survives at that instant in that direction?
 //!
-//! # The controller (seed 003 §6.1, eqs 49–51)
+//! # The controller (Zhu & Thomas 2023 §6.1, eqs 49–51)
 //!
-//! Seed 003 asks the capture-point error to decay, `ξ̇_d − ξ̇ = −k(ξ_d − ξ)`
+//! Zhu & Thomas 2023 asks the capture-point error to decay, `ξ̇_d − ξ̇ = −k(ξ_d − ξ)`
 //! with k > 0 (eq 49); with the capture-point dynamics `ξ̇ = ω(ξ − p)`
 //! (eq 42) this gives the commanded ZMP
 //!
@@ -753,7 +753,7 @@ mod tests {
         .unwrap()
     }
 
-    /// FORREST walking seed 003's 4 steps of 0.2 m, feet 0.24 m apart, CoM
+    /// FORREST walking Zhu & Thomas 2023's 4 steps of 0.2 m, feet 0.24 m apart, CoM
     /// 0.7 m, extended capture point, 5 ms samples.
     fn forrest_walk() -> SolvedGait {
         let model = crate::model::presets::preset("forrest").unwrap();

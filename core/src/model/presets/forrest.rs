@@ -1,4 +1,4 @@
-//! FORREST (seed 003: Zhu & Thomas, *Mechanical Design of a Biped Robot
+//! FORREST (Zhu & Thomas, *Mechanical Design of a Biped Robot
 //! FORREST and an Extended Capture-Point-Based Walking Pattern Generator*,
 //! Robotics 2023, 12, 82).
 //!
@@ -10,7 +10,7 @@
 //! - **Table 2**: the joints' maximum torque \[N·m\] and speed \[rpm\],
 //!   converted to rad/s (× 2π/60) for the velocity limits.
 //!
-//! Readings and assumptions (DESIGN.md, "Known problems in the papers"):
+//! Readings and assumptions (all readings of the papers: docs/papers.md):
 //! - Links 1–6 of Table 4 are the floating base (three translations and
 //!   three rotations). gaitlab's free-floating base replaces links 1–5 and
 //!   link 6 becomes the base link `base`, with x forward, y left, z up.
@@ -36,7 +36,7 @@
 //!   pitch lifts the toes.
 //! - **Position limits** are not published; chosen as a human-like range:
 //!   hip yaw ±0.8, hip roll ±0.5, hip pitch −0.6…1.6, knee −2.2…0,
-//!   ankle pitch ±0.8 (seed 003's 0.2 m steps at a 0.70 m CoM need
+//!   ankle pitch ±0.8 (Zhu & Thomas 2023's 0.2 m steps at a 0.70 m CoM need
 //!   0.75), ankle roll ±0.4 rad.
 //! - **Sole** (the paper gives only the 105 mm foot height of Table 1):
 //!   the sole frame is 0.105 m below the ankle axes along the foot link's

@@ -1,4 +1,4 @@
-//! ITU Biped (seed 001: Şanlıtürk & Kocabaş, *Precise Inverse Kinematic
+//! ITU Biped (Şanlıtürk & Kocabaş, *Precise Inverse Kinematic
 //! Calculation of the Center of Gravity for Bipedal Walking Robots*,
 //! preprint 2024).
 //!
@@ -27,7 +27,7 @@
 //!   0.91 m straight-legged hip height, so that the 0.826 m walking hip
 //!   height is a bent knee (52°) and the swing leg still reaches the
 //!   0.3 m steps' footholds with the pelvis held back over the heavy legs
-//!   (the CoM IK of seed 001's walk needs 0.80 m hip–ankle at mid-swing).
+//!   (the CoM IK of Şanlıtürk & Kocabaş 2024's walk needs 0.80 m hip–ankle at mid-swing).
 //!   With 87 % of the mass in the legs — what a CoG 0.38 m below the hips
 //!   takes — the pelvis moves up to ≈ 0.18 m behind the CoM at mid-swing,
 //!   and the ankles pitch to ≈ ±0.85 rad;
@@ -281,7 +281,7 @@ mod tests {
         assert!((m.total_mass() - 10.35).abs() < 1e-12);
     }
 
-    /// Seed 001's walking posture: hips at 0.826 m with the ankles under
+    /// Şanlıtürk & Kocabaş 2024's walking posture: hips at 0.826 m with the ankles under
     /// them (thigh and shank at ±α from vertical, cos α = 0.756 / 0.84): the
     /// CoG is at 0.45 m, below the hips, as the paper says (±1 mm: the
     /// masses were chosen to a millimetre; by hand 4.64895 / 10.35 = 0.4492 m).

@@ -26,13 +26,13 @@ pub const PRESETS: [Preset; 2] = [
     Preset {
         id: "forrest",
         description: "FORREST, a 35 kg torque-controlled biped with a ball-screw knee and a cable-driven parallel ankle (12 joints)",
-        source: "Zhu & Thomas, Robotics 2023, 12, 82 (seed 003), Tables 1, 2 and 4",
+        source: "Zhu & Thomas, Robotics 2023, 12, 82, Tables 1, 2 and 4",
         build: forrest::model,
     },
     Preset {
         id: "itu-biped",
         description: "ITU Biped, a 6-DoF-per-leg biped whose centre of gravity lies below its hips (12 joints)",
-        source: "Şanlıtürk & Kocabaş, preprint 2024 (seed 001), DH Table 1; dimensions and masses chosen to match its figures",
+        source: "Şanlıtürk & Kocabaş, preprint 2024, DH Table 1; dimensions and masses chosen to match its figures",
         build: itu_biped::model,
     },
 ];
