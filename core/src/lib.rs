@@ -12,14 +12,22 @@
 //! Modules:
 //! - [`model`]: the kinematic tree with a floating base, its builder and
 //!   validation, the built-in presets and URDF import;
-//! - [`kinematics`]: forward kinematics, centre of mass and its Jacobian;
-//! - [`dynamics`]: body velocities and accelerations (the forward pass of
-//!   the recursive Newton–Euler algorithm);
-//! - [`stability`]: support polygons, the multibody ZMP;
+//! - [`kinematics`]: forward kinematics, centre of mass and its Jacobian,
+//!   frame Jacobians, leg IK and CoM inverse kinematics (CCGD and Newton);
+//! - [`dynamics`]: floating-base recursive Newton–Euler (inverse dynamics),
+//!   the contact-wrench split between the feet, centroidal momentum;
+//! - [`gait`]: footstep plans and the five pattern generators (LIPM, ZMP
+//!   preview control, capture point, extended capture point, ZMP QP), swing
+//!   trajectories and joint trajectories by CoM IK;
+//! - [`stability`]: support polygons, ZMP and capture-point margins, the
+//!   multibody ZMP, F/T-sensor ZMP, static stability on slopes, friction,
+//!   push recovery;
 //! - [`actuation`]: drive models (gear, ball-screw knee, two-slider
 //!   parallel ankle, linear actuator on a link, direct servo) mapping joint
 //!   torque and speed to the actuator's and back, with efficiencies and
-//!   reflected inertia;
+//!   reflected inertia, the actuator catalogue and actuator sizing;
+//! - [`parallelogram`]: the planar parallelogram biped of Virgala et al.
+//!   2022 (its own model: kinematics, slopes, static gait, turning, loads);
 //! - [`api`]: the only serializable types — the versioned wire contract — and
 //!   one pure function per API operation.
 
