@@ -5,7 +5,7 @@
 // RFC 9457 problem. Every operation of `protocol.ts` (`gait_plan`, `com_ik`,
 // …) goes through the one `call`: a new export needs an entry there and a
 // case in `worker.ts`, nothing here.
-import type { Problem } from "./schema";
+import type { Problem } from "./shared/schema";
 import type { Op, Operations, WorkerRequest, WorkerResponse } from "./protocol";
 
 /** A rejected call: the problem the core (or the worker) reported. */

@@ -2,13 +2,13 @@
 // and start-up. Every number on the page comes from the WASM core, which runs
 // in a worker; the page never calls the server.
 import "./style.css";
-import { ActuatorsPage } from "./actuators-page";
+import { ActuatorsPage } from "./actuators/page";
 import { CoreClient } from "./core";
-import { ErrorBox } from "./errors";
-import { GaitPage } from "./gait-page";
-import { ParallelogramPage } from "./parallelogram-page";
-import { RobotPage } from "./robot-page";
-import { StabilityPage } from "./stability-page";
+import { ErrorBox } from "./shared/errors";
+import { GaitPage } from "./gait/page";
+import { ParallelogramPage } from "./parallelogram/page";
+import { RobotPage } from "./robot/page";
+import { StabilityPage } from "./stability/page";
 
 /** Pages that exist; the others are listed in the navigation as planned. */
 const ROUTES = ["robot", "gait", "stability", "actuators", "parallelogram"] as const;

@@ -3,7 +3,7 @@
 // Every operation mirrors one HTTP route; its argument and its body are the
 // route's request and response bodies, so the page speaks the API's schema
 // without ever calling the server.
-import type { PlannedGait } from "./gait-columns";
+import type { PlannedGait } from "./gait/columns";
 import type {
   ActuatorList,
   ComIkRequest,
@@ -41,7 +41,7 @@ import type {
   UrdfImportResponse,
   ZmpCheckRequest,
   ZmpCheckResponse,
-} from "./schema";
+} from "./shared/schema";
 
 /** Operation name → argument and result, one entry per WASM export. */
 export interface Operations {

@@ -10,8 +10,8 @@
 // text and its query parameters as a JSON object.
 import init, * as core from "./pkg/gaitlab_wasm.js";
 import wasmUrl from "./pkg/gaitlab_wasm_bg.wasm?url";
-import { toPlannedGait } from "./gait-columns";
-import type { GaitPlanResponse, Problem } from "./schema";
+import { toPlannedGait } from "./gait/columns";
+import type { GaitPlanResponse, Problem } from "./shared/schema";
 import type { WorkerRequest, WorkerResponse } from "./protocol";
 
 /** The part of `DedicatedWorkerGlobalScope` used here (the DOM lib is loaded, not the worker lib). */

@@ -1,0 +1,134 @@
+// The Gait page's whole input, its presets, and its permalink encoding.
+//
+// The input is the `POST /v1/gait/plan` request of the main plan, exactly as
+// it is sent (SI units, fields left out where the core's default applies),
+// plus the generator to compare with. A permalink is `#/gait?s=` followed by
+// that JSON in base64url; loading it restores every field and runs the plan.
+// The CoM IK option (`com_ik`) is a field of the request like any other, so
+// links carry it, and the comparison plan (the same request with another
+// generator) is solved with it too; links from before it have none.
+import type { GaitPlanRequest, GeneratorIn } from "../shared/schema";
+
+export interface GaitInput {
+  /** The main plan's request. */
+  request: GaitPlanRequest;
+  /** The generator of the comparison plan, run on the same request; null for none. */
+  compare: GeneratorIn | null;
+}
+
+/** The permalink format's version, so old links can be read when the format changes. */
+const VERSION = 1;
+
+/**
+ * A paper's walk. The presets ask for joint trajectories by exact Newton CoM
+ * IK (gaitlab's choice, so the walking figure shows the robot's legs);
+ * a walk typed in by hand keeps whatever the form's selector says.
+ */
+export interface GaitPreset {
+  id: string;
+  label: string;
+  /** Where each value comes from, and what the paper leaves open. */
+  title: string;
+  request: GaitPlanRequest;
+}
+
+export const PRESETS: readonly GaitPreset[] = [
+  {
+    id: "seed-001",
+    label: "Seed 001 (ITU Biped)",
+    title:
+      "Şanlıtürk & Kocabaş (seed 001), section 2.3 (Figure 3) and Table 3: 6 steps of 0.3 m, 0.065 m between the feet, CoG height 0.45 m, " +
+      "step height 0.075 m, first step with the right leg, 3D-LIPM. The paper gives no step timing: " +
+      "0.8 s single + 0.2 s double support are gaitlab's choice. Joint trajectories: Newton CoM IK (gaitlab's choice; the paper's CCGD is in the selector).",
+    request: {
+      robot: { preset: "itu-biped" },
+      walk: {
+        steps: 6,
+        step_length_m: 0.3,
+        step_width_m: 0.065,
+        single_support_s: 0.8,
+        double_support_s: 0.2,
+        first_swing: "right",
+      },
+      com_height_m: 0.45,
+      step_height_m: 0.075,
+      dt_s: 0.005,
+      generator: { type: "lipm" },
+      com_ik: { method: "newton" },
+    },
+  },
+  {
+    id: "seed-003",
+    label: "Seed 003 (FORREST)",
+    title:
+      "Zhu & Thomas (seed 003), sections 5 and 6.3: steps of 20 cm, 1 s per step (here 0.8 s single + 0.2 s double support), " +
+      "two steps from 1 s to 3 s, the extended capture-point generator, and the CoM lowered from its initial height to a constant one. " +
+      "The heights (0.77 m → 0.70 m), the step width (0.24 m) and the step height (0.05 m) are gaitlab's readings of the figures " +
+      "and the model, not numbers printed in the text. Joint trajectories: Newton CoM IK (gaitlab's choice).",
+    request: {
+      robot: { preset: "forrest" },
+      walk: {
+        steps: 2,
+        step_length_m: 0.2,
+        step_width_m: 0.24,
+        single_support_s: 0.8,
+        double_support_s: 0.2,
+      },
+      com_height_m: 0.7,
+      step_height_m: 0.05,
+      dt_s: 0.005,
+      generator: { type: "extended_capture_point", initial_com_height_m: 0.77 },
+      com_ik: { method: "newton" },
+    },
+  },
+];
+
+/** The comparison plan's request: the main one with the other generator. */
+export function compareRequest(input: GaitInput): GaitPlanRequest | null {
+  return input.compare === null ? null : { ...input.request, generator: input.compare };
+}
+
+/** UTF-8 text as base64url without padding (the permalinks' encoding; the Actuators page's too). */
+export function toBase64Url(text: string): string {
+  let binary = "";
+  for (const byte of new TextEncoder().encode(text)) binary += String.fromCharCode(byte);
+  return btoa(binary).replaceAll("+", "-").replaceAll("/", "_").replace(/=+$/, "");
+}
+
+/** The inverse of `toBase64Url`; throws on text that is not base64url-encoded UTF-8. */
+export function fromBase64Url(text: string): string {
+  const base64 = text.replaceAll("-", "+").replaceAll("_", "/");
+  const binary = atob(base64 + "=".repeat((4 - (base64.length % 4)) % 4));
+  return new TextDecoder("utf-8", { fatal: true }).decode(Uint8Array.from(binary, (c) => c.charCodeAt(0)));
+}
+
+/** The `s` parameter of a permalink. */
+export function encodeInput(input: GaitInput): string {
+  return toBase64Url(JSON.stringify({ v: VERSION, request: input.request, compare: input.compare }));
+}
+
+/**
+ * Reads an `s` parameter. Only the envelope is checked here; the request
+ * itself is the core's to judge, and its problems show like any other.
+ */
+export function decodeInput(text: string): GaitInput | { error: string } {
+  let parsed: unknown;
+  try {
+    parsed = JSON.parse(fromBase64Url(text));
+  } catch {
+    return { error: "the link's state is not base64url-encoded JSON (was it cut short?)" };
+  }
+  if (parsed === null || typeof parsed !== "object") return { error: "the link's state is not a JSON object" };
+  const { v, request, compare } = parsed as { v?: unknown; request?: unknown; compare?: unknown };
+  if (v !== VERSION) return { error: `the link's state has version ${JSON.stringify(v)}; this page reads version ${VERSION}` };
+  if (request === null || typeof request !== "object" || Array.isArray(request)) return { error: "the link's state has no request object" };
+  if (compare != null && (typeof compare !== "object" || Array.isArray(compare))) return { error: "the link's comparison generator is not an object" };
+  return { request: request as GaitPlanRequest, compare: (compare ?? null) as GeneratorIn | null };
+}
+
+/** The `s` parameter of a `#/gait?s=…` hash, if any. */
+export function stateParam(hash: string): string | null {
+  const query = hash.indexOf("?");
+  if (query < 0) return null;
+  return new URLSearchParams(hash.slice(query + 1)).get("s");
+}
