@@ -8,6 +8,7 @@
 // drive's own, between its dead centres. Evaluated when the section is
 // first opened, then on every change; the units follow the page's toggles.
 import { EffortInput } from "./inputs";
+import { LatestRequest, type Run } from "../shared/latest";
 import { SEED_003_KNEE_MOTOR } from "./state";
 import type { CoreClient } from "../core";
 import { byId } from "../shared/dom";
@@ -19,7 +20,6 @@ import { SeriesPlot } from "../shared/series-plot";
 const SOURCE = "actuators-knee";
 const PEAK_COLOR = "#7c3aed";
 const OUTSIDE_FILL = "rgba(100, 116, 139, 0.12)";
-const DEBOUNCE_MS = 300;
 
 export class KneeCurves {
   private readonly details = byId<HTMLDetailsElement>("act-knee");
@@ -31,9 +31,7 @@ export class KneeCurves {
   /** The FORREST knee joint's range (rad), from the core's model. */
   private robotRange: [number, number] | undefined;
   private runs = 0;
-  private debounce: ReturnType<typeof setTimeout> | undefined;
-  private inFlight = false;
-  private pending = false;
+  private readonly scheduler = new LatestRequest((run) => this.run(run));
 
   constructor(
     private readonly core: CoreClient,
@@ -62,7 +60,7 @@ export class KneeCurves {
       stiffness: new SeriesPlot(host, "knee-stiffness", "Stiffness", "the series spring seen at the knee, k_s h² (eq 8)", events, "gaitlab-knee"),
     };
     this.details.addEventListener("toggle", () => {
-      if (this.details.open && this.curve === undefined) this.schedule();
+      if (this.details.open && this.curve === undefined) this.scheduler.now();
     });
   }
 
@@ -74,19 +72,7 @@ export class KneeCurves {
   }
 
   private changed(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = setTimeout(() => this.schedule(), DEBOUNCE_MS);
-  }
-
-  private schedule(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (!this.details.open) return;
-    if (this.inFlight) {
-      this.pending = true;
-      return;
-    }
-    void this.run();
+    this.scheduler.soon();
   }
 
   private locate(pointer: string): HTMLElement | null {
@@ -96,7 +82,8 @@ export class KneeCurves {
     return null;
   }
 
-  private async run(): Promise<void> {
+  private async run(run: Run): Promise<void> {
+    if (!this.details.open) return;
     const problems: { pointer: string; message: string }[] = [];
     const effort = this.effort.read(problems, true);
     const speed = this.speed.read(problems, true);
@@ -105,8 +92,6 @@ export class KneeCurves {
       this.status("Nothing evaluated: see the problem above.", "failed");
       return;
     }
-    this.inFlight = true;
-    this.pending = false;
     this.status("Evaluating the knee drive…", "busy");
     try {
       if (this.robotRange === undefined) {
@@ -118,7 +103,7 @@ export class KneeCurves {
       if (this.range.value === "robot" && this.robotRange !== undefined) request.range = [...this.robotRange];
       const t0 = performance.now();
       const response = await this.core.call("evaluate_drive", request);
-      if (this.pending) return;
+      if (run.stale()) return;
       this.curve = response.curve ?? undefined;
       this.runs += 1;
       this.details.dataset.runs = String(this.runs);
@@ -128,9 +113,6 @@ export class KneeCurves {
     } catch (error) {
       this.errors.show(problemOf(error), SOURCE, (p) => this.locate(p));
       this.status("The knee drive could not be evaluated: see the problem above.", "failed");
-    } finally {
-      this.inFlight = false;
-      if (this.pending) this.schedule();
     }
   }
 

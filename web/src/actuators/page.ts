@@ -9,6 +9,7 @@
 // (`actuators-catalogue.ts`). The unit toggles change the display only: the
 // request, the CSV and the JSON stay SI.
 import { renderCatalogue } from "./catalogue";
+import { Latest, LatestRequest, type Run } from "../shared/latest";
 import { JointRows } from "./joints";
 import { KneeCurves } from "./knee";
 import { JointPlots } from "./plots";
@@ -36,7 +37,6 @@ import type { ActuatorSpec, GaitPlanRequest, RobotRef, SizingRequest } from "../
 import { Models, planSummary } from "../stability/plan";
 
 const SOURCE = "actuators";
-const DEBOUNCE_MS = 400;
 
 type Problems = { pointer: string; message: string }[];
 
@@ -59,12 +59,10 @@ export class ActuatorsPage {
   private param: string | null = null;
   private started = false;
   private shownOnce = false;
-  private inFlight = false;
-  private pending = false;
-  private debounce: ReturnType<typeof setTimeout> | undefined;
+  private readonly scheduler = new LatestRequest((run) => this.run(run));
   private runs = 0;
   /** The sources' loading: a newer source wins over one still loading. */
-  private loading = 0;
+  private readonly loading = new Latest();
 
   constructor(
     private readonly core: CoreClient,
@@ -93,7 +91,7 @@ export class ActuatorsPage {
     this.source.addEventListener("change", () => void this.useSource(this.source.value));
     for (const input of [this.safety, this.supply]) input.addEventListener("input", () => this.changed());
     for (const select of [this.torqueUnit, this.speedUnit]) select.addEventListener("change", () => this.unitsChanged());
-    byId("act-run").addEventListener("click", () => this.schedule());
+    byId("act-run").addEventListener("click", () => this.scheduler.now());
     byId("act-auto").addEventListener("change", () => this.changed());
     for (const id of ["act-plot-filter", "act-plane-fit"]) byId<HTMLSelectElement>(id).addEventListener("change", () => this.drawPlots());
     byId("act-download-csv").addEventListener("click", () => this.downloadCsv());
@@ -193,7 +191,7 @@ export class ActuatorsPage {
 
   /** Switches to a plan source: its plan, and its robot's joints with the source's actuators. */
   private async useSource(id: string): Promise<void> {
-    const ticket = ++this.loading;
+    const current = this.loading.next();
     this.source.value = id;
     let plan: GaitPlanRequest | undefined;
     let info = "";
@@ -213,7 +211,7 @@ export class ActuatorsPage {
     }
     try {
       const joints = await this.jointsOf(plan.robot);
-      if (ticket !== this.loading) return;
+      if (!current()) return;
       const robot = "preset" in plan.robot ? plan.robot.preset : undefined;
       const like = preset ?? SIZING_PRESETS.find((p) => "preset" in p.plan.robot && p.plan.robot.preset === robot);
       const request = like === undefined ? { plan, joints: recommendOnly(joints.map((j) => j.name)), safety_factor: DEFAULT_SAFETY_FACTOR } : { ...presetRequest(like, joints.map((j) => j.name)), plan };
@@ -223,7 +221,7 @@ export class ActuatorsPage {
       this.rows?.set(joints, request.joints ?? []);
       this.sized = undefined;
       this.renderTable();
-      this.schedule();
+      this.scheduler.now();
     } catch (error) {
       this.errors.show(problemOf(error), SOURCE, (p) => this.locate(p));
       this.status("The robot could not be loaded: see the problem above.", "failed");
@@ -232,7 +230,7 @@ export class ActuatorsPage {
 
   /** Restores a permalink's input. */
   private async restore(input: ActuatorsInput): Promise<void> {
-    const ticket = ++this.loading;
+    const current = this.loading.next();
     const plan = input.request.plan ?? undefined;
     if (plan == null) {
       this.errors.show({ title: "The link cannot be read", detail: "The link's request has no plan: this page sizes gait plans." }, SOURCE);
@@ -248,7 +246,7 @@ export class ActuatorsPage {
     byId("act-source-info").textContent = known ? (SIZING_PRESETS.find((p) => p.id === input.source)?.title ?? "") : `The plan a link carried: ${planSummary(plan)}.`;
     try {
       const joints = await this.jointsOf(plan.robot);
-      if (ticket !== this.loading) return;
+      if (!current()) return;
       this.plan = plan;
       this.safety.value = input.request.safety_factor == null ? "" : String(input.request.safety_factor);
       this.supply.value = input.request.supply_v == null ? "" : String(input.request.supply_v);
@@ -257,7 +255,7 @@ export class ActuatorsPage {
       this.rows?.setUnits(this.units());
       this.sized = undefined;
       this.renderTable();
-      this.schedule();
+      this.scheduler.now();
     } catch (error) {
       this.errors.show(problemOf(error), SOURCE, (p) => this.locate(p));
     }
@@ -286,24 +284,15 @@ export class ActuatorsPage {
   }
 
   private changed(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (byId<HTMLInputElement>("act-auto").checked) this.debounce = setTimeout(() => this.schedule(), DEBOUNCE_MS);
-    else this.status("Inputs changed: press Size to re-size.", "stale");
+    if (byId<HTMLInputElement>("act-auto").checked) this.scheduler.soon();
+    else {
+      this.scheduler.cancel();
+      this.status("Inputs changed: press Size to re-size.", "stale");
+    }
   }
 
   /** At most one sizing in flight; the last input always wins. */
-  private schedule(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (this.inFlight) {
-      this.pending = true;
-      return;
-    }
-    void this.run();
-  }
-
-  private async run(): Promise<void> {
+  private async run(run: Run): Promise<void> {
     const read = this.request();
     for (const marked of this.section.querySelectorAll("[aria-invalid]")) marked.removeAttribute("aria-invalid");
     if ("problem" in read) {
@@ -313,15 +302,13 @@ export class ActuatorsPage {
       return;
     }
     const { request } = read;
-    this.inFlight = true;
-    this.pending = false;
     this.section.classList.add("act-busy");
     this.status(`Sizing ${request.joints?.length ?? 0} joint groups…`, "busy");
     const t0 = performance.now();
     try {
       const response = await this.core.call("size_actuators", request);
       const elapsed = performance.now() - t0;
-      if (this.pending) return; // A newer input is waiting: do not draw this one.
+      if (run.stale()) return; // A newer input is waiting: do not draw this one.
       this.sized = { request, response };
       this.runs += 1;
       this.section.dataset.runs = String(this.runs);
@@ -336,15 +323,13 @@ export class ActuatorsPage {
       for (const id of ["act-download-csv", "act-download-json", "act-copy-link"]) byId<HTMLButtonElement>(id).disabled = false;
       this.status(`Sized ${response.joints.length} joint groups over ${response.samples.toLocaleString("en")} samples (plan, CoM IK, inverse dynamics and checks) in ${fixed(elapsed, 0)} ms.`, "ready");
     } catch (error) {
-      if (this.pending) return;
+      if (run.stale()) return;
       const problem = problemOf(error);
       this.errors.show(problem, SOURCE, (p) => this.locate(p));
       for (const e of problem.errors ?? []) this.locate(e.pointer)?.setAttribute("aria-invalid", "true");
       this.status("Nothing sized: see the problem above.", "failed");
     } finally {
-      this.inFlight = false;
       this.section.classList.remove("act-busy");
-      if (this.pending) this.schedule();
     }
   }
 

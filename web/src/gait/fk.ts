@@ -10,6 +10,7 @@
 // back and replaying cost no calls. A plan without joints, or a failed FK,
 // falls back to `virtualLegs`.
 import type { CoreClient } from "../core";
+import { LatestRequest, type Run } from "../shared/latest";
 import { problemOf, type ShownProblem } from "../shared/errors";
 import { type BodyPart, type FkFigure, type LegSource, type Vec3, virtualLegs } from "./figure";
 import type { ShownPlan } from "./plan";
@@ -85,8 +86,8 @@ export class FkLegs {
   /** The latest frame that came back: shown while the exact one is on its way. */
   private latest: FkFigure | undefined;
   private wanted: number | null = null;
-  private inFlight = false;
-  private generation = 0;
+  /** One FK request in flight; reset with each plan, so answers for the old one are dropped. */
+  private readonly fetches = new LatestRequest((run) => this.pump(run));
   private failed = false;
 
   constructor(
@@ -103,7 +104,7 @@ export class FkLegs {
    * reaches over the plan (m), or undefined without joints (or when FK fails).
    */
   async setPlan(plan: ShownPlan | undefined, k: number): Promise<number | undefined> {
-    this.generation += 1;
+    const current = this.fetches.reset();
     this.frames.clear();
     this.latest = undefined;
     this.wanted = null;
@@ -111,17 +112,16 @@ export class FkLegs {
     this.plan = plan;
     const joints = plan?.gait.joints;
     if (plan === undefined || joints == null) return undefined;
-    const generation = this.generation;
     try {
       const figure = await this.fetch(plan, k);
-      if (generation !== this.generation) return undefined;
+      if (!current()) return undefined;
       this.store(figure);
       // The figure's height above its base, on the highest base of the plan.
       let baseTop = -Infinity;
       for (const z of joints.base_m[2] ?? []) baseTop = Math.max(baseTop, z);
       return Number.isFinite(baseTop) ? baseTop + (figure.top - figure.baseZ) : figure.top;
     } catch (error) {
-      if (generation === this.generation) this.fail(error);
+      if (current()) this.fail(error);
       return undefined;
     }
   }
@@ -136,7 +136,7 @@ export class FkLegs {
       return { kind: "fk", figure: hit };
     }
     this.wanted = k;
-    this.pump();
+    this.fetches.now();
     return this.latest === undefined ? virtualLegs(plan, k) : { kind: "fk", figure: this.latest };
   };
 
@@ -145,27 +145,20 @@ export class FkLegs {
     return this.frames.size;
   }
 
-  private pump(): void {
+  /** Fetches the frame last wanted, unless it came back meanwhile. */
+  private async pump(run: Run): Promise<void> {
     const plan = this.plan;
     const k = this.wanted;
-    if (this.inFlight || plan === undefined || k === null) return;
     this.wanted = null;
-    this.inFlight = true;
-    const generation = this.generation;
-    this.fetch(plan, k).then(
-      (figure) => {
-        if (generation !== this.generation) return;
-        this.store(figure);
-        this.arrived(k);
-      },
-      (error: unknown) => {
-        if (generation === this.generation) this.fail(error);
-      },
-    ).finally(() => {
-      this.inFlight = false;
-      if (this.wanted !== null && this.frames.has(this.wanted)) this.wanted = null;
-      if (!this.failed) this.pump();
-    });
+    if (this.failed || plan === undefined || k === null || this.frames.has(k)) return;
+    try {
+      const figure = await this.fetch(plan, k);
+      if (run.cancelled()) return;
+      this.store(figure);
+      this.arrived(k);
+    } catch (error) {
+      if (!run.cancelled()) this.fail(error);
+    }
   }
 
   private async fetch(plan: ShownPlan, k: number): Promise<FkFigure> {

@@ -6,6 +6,7 @@
 // plotted against time, and the figure draws the main plan's robot by
 // forward kinematics at every frame (`gait-fk.ts`).
 import type { CoreClient } from "../core";
+import { LatestRequest, type Run } from "../shared/latest";
 import { byId, copyText, fileSafe, html, saveText } from "../shared/dom";
 import { type ErrorBox, problemOf, warningItems } from "../shared/errors";
 import { fixed, mm, ms, small } from "../shared/format";
@@ -22,7 +23,6 @@ import { generatorLabel, generatorSpec } from "./generators";
 import type { DiagnosticsOut, GaitPlanRequest, Problem, RobotModel, RobotRef, SideName } from "../shared/schema";
 
 /** Re-plan this long after the last keystroke (ms). */
-const DEBOUNCE_MS = 350;
 const ERROR_SOURCE = "gait";
 const FK_ERROR_SOURCE = "gait-fk";
 
@@ -85,9 +85,8 @@ export class GaitPage {
   private param: string | null = null;
   private started = false;
   private shownOnce = false;
-  private inFlight = false;
-  private pending = false;
-  private debounce: ReturnType<typeof setTimeout> | undefined;
+  /** At most one planning in flight; the last input always wins. */
+  private readonly scheduler = new LatestRequest((run) => this.run(run));
   private plansComputed = 0;
   private imported = 0;
 
@@ -143,10 +142,10 @@ export class GaitPage {
       });
       presets.append(button);
     }
-    byId("gait-run").addEventListener("click", () => this.schedule());
+    byId("gait-run").addEventListener("click", () => this.scheduler.now());
     byId("gait-auto").addEventListener("change", () => this.changed());
     this.section.addEventListener("keydown", (event) => {
-      if (event.key === "Enter" && event.target instanceof HTMLInputElement && event.target.type === "number") this.schedule();
+      if (event.key === "Enter" && event.target instanceof HTMLInputElement && event.target.type === "number") this.scheduler.now();
     });
     this.playButton.addEventListener("click", () => this.playback.toggle());
     this.speed.addEventListener("change", () => {
@@ -195,7 +194,7 @@ export class GaitPage {
         this.form.write(decoded);
         this.param = param;
         this.shownOnce = true;
-        this.schedule();
+        this.scheduler.now();
         return;
       }
     }
@@ -203,7 +202,7 @@ export class GaitPage {
       this.shownOnce = true;
       const first = PRESETS[0];
       if (first !== undefined) this.form.write({ request: structuredClone(first.request), compare: null });
-      this.schedule();
+      this.scheduler.now();
       return;
     }
     this.syncUrl();
@@ -216,29 +215,15 @@ export class GaitPage {
 
   /** An input changed: re-plan soon if auto is on (or now, for a preset). */
   private changed(now = false): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    const auto = byId<HTMLInputElement>("gait-auto").checked;
-    if (now || auto) {
-      if (now) this.schedule();
-      else this.debounce = setTimeout(() => this.schedule(), DEBOUNCE_MS);
-    } else {
+    if (now) this.scheduler.now();
+    else if (byId<HTMLInputElement>("gait-auto").checked) this.scheduler.soon();
+    else {
+      this.scheduler.cancel();
       this.status("Inputs changed: press Plan to re-plan.", "stale");
     }
   }
 
-  /** At most one planning in flight; the last input always wins. */
-  private schedule(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (this.inFlight) {
-      this.pending = true;
-      return;
-    }
-    void this.run();
-  }
-
-  private async run(): Promise<void> {
+  private async run(run: Run): Promise<void> {
     const read = this.form.read();
     this.form.clearMarks();
     if ("problem" in read) {
@@ -248,8 +233,6 @@ export class GaitPage {
       return;
     }
     const input = read.input;
-    this.inFlight = true;
-    this.pending = false;
     this.param = encodeInput(input);
     this.status(input.compare === null ? "Planning…" : "Planning both generators…", "busy");
     const requests: [PlanRole, GaitPlanRequest][] = [["main", input.request]];
@@ -260,7 +243,7 @@ export class GaitPage {
         Promise.allSettled(requests.map(([, request]) => this.plan(request))),
         this.modelFor(input.request.robot).catch(() => undefined),
       ]);
-      if (this.pending) return; // A newer input is waiting: do not draw this one.
+      if (run.stale()) return; // A newer input is waiting: do not draw this one.
       const names = planNames(input);
       const shown: ShownPlan[] = [];
       let failure: { role: PlanRole; problem: Problem } | undefined;
@@ -297,9 +280,6 @@ export class GaitPage {
     } catch (error) {
       this.errors.show(problemOf(error), ERROR_SOURCE);
       this.status("Planning failed.", "failed");
-    } finally {
-      this.inFlight = false;
-      if (this.pending) this.schedule();
     }
   }
 

@@ -8,6 +8,7 @@
 // (faded) and shows the core's problem, which names the coordinate and the
 // limit it hits.
 import type { CoreClient } from "../core";
+import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf } from "../shared/errors";
 import { INPUT_UNITS, type InputUnit, deg, fixed, mm, small } from "../shared/format";
@@ -55,8 +56,7 @@ export class ConfigExplorer {
   private readonly support = byId<HTMLSelectElement>("pg-config-support");
   private readonly sliders = new Map<SliderKey, Slider>();
   private preset: ParallelogramPreset | undefined;
-  private inFlight = false;
-  private pending = false;
+  private readonly scheduler = new LatestRequest((run) => this.run(run));
   private runs = 0;
   private started = false;
   /** The last configuration solved. */
@@ -89,14 +89,14 @@ export class ConfigExplorer {
       label.htmlFor = range.id;
       range.addEventListener("input", () => {
         number.value = range.value;
-        this.schedule();
+        this.scheduler.now();
       });
       number.addEventListener("input", () => {
         const v = Number(number.value);
         if (number.value.trim() === "" || !Number.isFinite(v)) return;
         // The number may go past the slider's ends (an infeasible x_P, say): the request takes the number.
         range.value = String(v);
-        this.schedule();
+        this.scheduler.now();
       });
       this.sliders.set(spec.key, { spec, range, number });
       const row = html(
@@ -112,19 +112,19 @@ export class ConfigExplorer {
     }
     byId("pg-config-sliders").replaceChildren(...rows);
     this.write(DEFAULT_CONFIG);
-    for (const radio of this.section.querySelectorAll<HTMLInputElement>('input[name="pg-config-method"]')) radio.addEventListener("change", () => this.schedule());
-    this.support.addEventListener("change", () => this.schedule());
+    for (const radio of this.section.querySelectorAll<HTMLInputElement>('input[name="pg-config-method"]')) radio.addEventListener("change", () => this.scheduler.now());
+    this.support.addEventListener("change", () => this.scheduler.now());
     for (const button of this.section.querySelectorAll<HTMLButtonElement>("[data-slope-deg]")) {
       button.addEventListener("click", () => {
         const slider = this.sliders.get("slope_rad");
         if (slider === undefined) return;
         slider.range.value = slider.number.value = button.dataset.slopeDeg ?? "0";
-        this.schedule();
+        this.scheduler.now();
       });
     }
     byId("pg-config-reset").addEventListener("click", () => {
       this.write(DEFAULT_CONFIG);
-      this.schedule();
+      this.scheduler.now();
     });
   }
 
@@ -136,7 +136,7 @@ export class ConfigExplorer {
       v.range.value = v.number.value = String(INPUT_UNITS.mm.fromWire(preset.base_height_m));
     }
     this.started = true;
-    this.schedule();
+    this.scheduler.now();
   }
 
   /** The request the inputs make. */
@@ -175,16 +175,7 @@ export class ConfigExplorer {
 
   /** Re-solves (a restored link). */
   refresh(): void {
-    this.schedule();
-  }
-
-  private schedule(): void {
-    if (!this.started) return;
-    if (this.inFlight) {
-      this.pending = true;
-      return;
-    }
-    void this.run();
+    this.scheduler.now();
   }
 
   private locate(pointer: string): HTMLElement | null {
@@ -196,13 +187,12 @@ export class ConfigExplorer {
     return null;
   }
 
-  private async run(): Promise<void> {
+  private async run(run: Run): Promise<void> {
+    if (!this.started) return;
     const request = this.request();
-    this.inFlight = true;
-    this.pending = false;
     try {
       const response = await this.core.call("parallelogram_configuration", request);
-      if (this.pending) return;
+      if (run.stale()) return;
       this.runs += 1;
       this.section.dataset.runs = String(this.runs);
       this.section.dataset.state = "ok";
@@ -213,7 +203,7 @@ export class ConfigExplorer {
       this.render(request, response);
       this.onSolved();
     } catch (error) {
-      if (this.pending) return;
+      if (run.stale()) return;
       const problem = problemOf(error);
       this.runs += 1;
       this.section.dataset.runs = String(this.runs);
@@ -221,9 +211,6 @@ export class ConfigExplorer {
       this.errors.show(problem, SOURCE, (p) => this.locate(p));
       this.mark((problem.errors ?? []).map((e) => e.pointer));
       this.renderProblem(problem);
-    } finally {
-      this.inFlight = false;
-      if (this.pending) this.schedule();
     }
   }
 

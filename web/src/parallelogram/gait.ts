@@ -8,6 +8,7 @@
 // its Fig. 10 legend), time plots (uPlot, the Stability page's `SeriesPlot`)
 // and the sizing table. Degrees and millimetres in display code only.
 import type { CoreClient } from "../core";
+import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, type ShownProblem, problemOf } from "../shared/errors";
 import { type InputUnit, INPUT_UNITS, fixed, mm, radToDeg, sig4, small } from "../shared/format";
@@ -20,7 +21,6 @@ import type { ActuatorSpec, ParallelogramGaitRequest, ParallelogramGaitResponse,
 import { type PlotDecor, type PlotSeries, SeriesPlot } from "../shared/series-plot";
 
 const SOURCE = "parallelogram-gait";
-const DEBOUNCE_MS = 350;
 
 interface FieldSpec {
   pointer: string;
@@ -86,9 +86,7 @@ export class GaitSection {
   private readonly plots: SeriesPlot[] = [];
   private readonly plotById = new Map<string, SeriesPlot>();
   private preset: ParallelogramPreset | undefined;
-  private inFlight = false;
-  private pending = false;
-  private debounce: ReturnType<typeof setTimeout> | undefined;
+  private readonly scheduler = new LatestRequest((run) => this.execute(run));
   private runs = 0;
   private shown = false;
   private window: Window | undefined;
@@ -127,10 +125,10 @@ export class GaitSection {
         const input = this.inputs.get("/slope_rad")?.input;
         if (input === undefined) return;
         input.value = button.dataset.slopeDeg ?? "0";
-        this.schedule();
+        this.scheduler.now();
       });
     }
-    byId("pg-gait-run").addEventListener("click", () => this.schedule());
+    byId("pg-gait-run").addEventListener("click", () => this.scheduler.now());
     byId("pg-gait-auto").addEventListener("change", () => this.changed());
     this.playButton.addEventListener("click", () => this.playback.toggle());
     this.time.addEventListener("input", () => {
@@ -175,7 +173,7 @@ export class GaitSection {
   show(): void {
     if (this.shown) return;
     this.shown = true;
-    this.schedule();
+    this.scheduler.now();
   }
 
   /** The inputs as a request, or a problem for numbers that are not numbers. */
@@ -217,25 +215,15 @@ export class GaitSection {
   /** Re-runs (a restored link). */
   refresh(): void {
     this.shown = true;
-    this.schedule();
+    this.scheduler.now();
   }
 
   private changed(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (byId<HTMLInputElement>("pg-gait-auto").checked) this.debounce = setTimeout(() => this.schedule(), DEBOUNCE_MS);
-    else this.status("Inputs changed: press Run gait.", "stale");
-  }
-
-  private schedule(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (this.preset === undefined) return;
-    if (this.inFlight) {
-      this.pending = true;
-      return;
+    if (byId<HTMLInputElement>("pg-gait-auto").checked) this.scheduler.soon();
+    else {
+      this.scheduler.cancel();
+      this.status("Inputs changed: press Run gait.", "stale");
     }
-    void this.execute();
   }
 
   locate(pointer: string): HTMLElement | null {
@@ -263,7 +251,8 @@ export class GaitSection {
     }
   }
 
-  private async execute(): Promise<void> {
+  private async execute(run: Run): Promise<void> {
+    if (this.preset === undefined) return;
     this.clearMarks();
     const read = this.read();
     if ("problem" in read) {
@@ -273,15 +262,13 @@ export class GaitSection {
       return;
     }
     const { request } = read;
-    this.inFlight = true;
-    this.pending = false;
     this.section.classList.add("pg-busy");
     this.status("Solving every sample of the gait…", "busy");
     const t0 = performance.now();
     try {
       const response = await this.core.call("parallelogram_gait", request);
       const elapsed = performance.now() - t0;
-      if (this.pending) return;
+      if (run.stale()) return;
       this.runs += 1;
       this.run = { request, response };
       this.errors.clear(SOURCE);
@@ -292,15 +279,13 @@ export class GaitSection {
       this.status(`${response.t_s.length.toLocaleString("en")} samples over ${fixed(duration, 2)} s solved (configuration, loads, sizing) in ${fixed(elapsed, 0)} ms.`, "ready");
       this.onRun();
     } catch (error) {
-      if (this.pending) return;
+      if (run.stale()) return;
       const problem = problemOf(error);
       this.errors.show(problem, SOURCE, (p) => this.locate(p));
       this.markProblem(problem);
       this.status(`The gait was not run: ${problem.detail}`, "failed");
     } finally {
-      this.inFlight = false;
       this.section.classList.remove("pg-busy");
-      if (this.pending) this.schedule();
     }
   }
 

@@ -6,6 +6,7 @@
 // rating and the paper's 28.5 N·mm), the peak torque beside the paper's,
 // the slip limit, the yaw inertia used and the servo's sizing verdict.
 import type { CoreClient } from "../core";
+import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, type ShownProblem, problemOf } from "../shared/errors";
 import { type InputUnit, INPUT_UNITS, fixed, sig4 } from "../shared/format";
@@ -16,7 +17,6 @@ import type { ActuatorSpec, ParallelogramTurnRequest, ParallelogramTurnResponse 
 import { SeriesPlot } from "../shared/series-plot";
 
 const SOURCE = "parallelogram-turn";
-const DEBOUNCE_MS = 350;
 
 interface FieldSpec {
   pointer: string;
@@ -60,11 +60,9 @@ export class TurnSection {
   private readonly actuator = byId<HTMLSelectElement>("pg-turn-actuator");
   private readonly anglePlot: SeriesPlot;
   private readonly torquePlot: SeriesPlot;
-  private inFlight = false;
-  private pending = false;
+  private readonly scheduler = new LatestRequest((run) => this.execute(run));
   private runs = 0;
   private ready = false;
-  private debounce: ReturnType<typeof setTimeout> | undefined;
   /** The last turn run. */
   run: TurnRun | undefined;
 
@@ -86,7 +84,7 @@ export class TurnSection {
     this.actuator.dataset.pointer = "/actuator";
     this.profile.addEventListener("change", () => this.syncProfile());
     this.syncProfile();
-    byId("pg-turn-run").addEventListener("click", () => this.schedule());
+    byId("pg-turn-run").addEventListener("click", () => this.scheduler.now());
     for (const input of this.section.querySelectorAll<HTMLInputElement>("input")) input.addEventListener("input", () => this.changed());
     for (const select of [this.stance, this.profile, this.method, this.actuator]) select.addEventListener("change", () => this.changed());
     byId<HTMLTableElement>("pg-turn-table").tHead?.replaceChildren(sizingHead());
@@ -147,24 +145,12 @@ export class TurnSection {
   }
 
   private changed(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = setTimeout(() => this.schedule(), DEBOUNCE_MS);
+    this.scheduler.soon();
   }
 
   /** Runs the turn (a restored link, or the first visit). */
   refresh(): void {
-    this.schedule();
-  }
-
-  private schedule(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (!this.ready) return;
-    if (this.inFlight) {
-      this.pending = true;
-      return;
-    }
-    void this.execute();
+    this.scheduler.now();
   }
 
   locate(pointer: string): HTMLElement | null {
@@ -175,7 +161,8 @@ export class TurnSection {
     return this.inputs.get(pointer)?.input ?? null;
   }
 
-  private async execute(): Promise<void> {
+  private async execute(run: Run): Promise<void> {
+    if (!this.ready) return;
     for (const node of this.section.querySelectorAll("[aria-invalid]")) node.removeAttribute("aria-invalid");
     for (const node of this.section.querySelectorAll(".field.invalid")) node.classList.remove("invalid");
     const read = this.read();
@@ -193,14 +180,12 @@ export class TurnSection {
       return;
     }
     const { request } = read;
-    this.inFlight = true;
-    this.pending = false;
     this.status("Turning…", "busy");
     const t0 = performance.now();
     try {
       const response = await this.core.call("parallelogram_turn", request);
       const elapsed = performance.now() - t0;
-      if (this.pending) return;
+      if (run.stale()) return;
       this.runs += 1;
       this.run = { request, response };
       this.errors.clear(SOURCE);
@@ -210,14 +195,11 @@ export class TurnSection {
       this.status(`${response.t_s.length.toLocaleString("en")} samples in ${fixed(elapsed, 0)} ms.`, "ready");
       this.onRun();
     } catch (error) {
-      if (this.pending) return;
+      if (run.stale()) return;
       const problem = problemOf(error);
       this.errors.show(problem, SOURCE, (p) => this.locate(p));
       mark(problem);
       this.status(`The turn was not run: ${problem.detail}`, "failed");
-    } finally {
-      this.inFlight = false;
-      if (this.pending) this.schedule();
     }
   }
 

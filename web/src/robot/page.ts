@@ -2,6 +2,7 @@
 // the forward kinematics (frames, centre of mass, soles, support polygon)
 // computed by the WASM core in a worker.
 import type { CoreClient } from "../core";
+import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf, warningItems } from "../shared/errors";
 import { fixed, fromWire, jointUnit, mm, pointMm, toWire } from "../shared/format";
@@ -60,10 +61,8 @@ export class RobotPage {
   /** Slider positions in display units (° | mm), by joint name. */
   private readonly positions = new Map<string, number>();
   private fit: Fit | undefined;
-  /** Bumped whenever the robot changes, so late answers for the old one are dropped. */
-  private generation = 0;
-  private inFlight = false;
-  private pending = false;
+  /** FK of the current state: at most one request in flight, the last state wins; reset when the robot changes, so late answers for the old one are dropped. */
+  private readonly fk = new LatestRequest((run) => this.evaluate(run));
   private lastRequest: ForwardKinematicsRequest | undefined;
   private lastResponse: ForwardKinematicsResponse | undefined;
   private importCount = 0;
@@ -89,7 +88,7 @@ export class RobotPage {
   ) {
     this.select.addEventListener("change", () => void this.selectRobot(this.select.value));
     byId("reset-joints").addEventListener("click", () => this.resetJoints());
-    for (const id of ["contact-left", "contact-right"]) byId(id).addEventListener("change", () => this.schedule());
+    for (const id of ["contact-left", "contact-right"]) byId(id).addEventListener("change", () => this.fk.now());
     byId("urdf-file").addEventListener("change", () => void this.readUrdfFile());
     byId("urdf-import").addEventListener("click", () => void this.importUrdf());
     byId("download-fk").addEventListener("click", () => this.downloadFk());
@@ -122,8 +121,7 @@ export class RobotPage {
     if (entry === undefined) return;
     this.select.value = key;
     this.entry = entry;
-    this.generation += 1;
-    const generation = this.generation;
+    const current = this.fk.reset();
     this.fit = undefined;
     byId("robot-info").textContent = entry.info;
     this.exportStatus("");
@@ -131,14 +129,14 @@ export class RobotPage {
     try {
       // The views' scale is fitted once, to the zero configuration.
       const zero = await this.core.call("forward_kinematics", { robot: entry.ref, joint_positions: {}, com_jacobian: false });
-      if (generation !== this.generation) return;
+      if (!current()) return;
       this.fit = fitTo(zero);
       this.errors.clear("robot");
     } catch (error) {
-      if (generation === this.generation) this.errors.show(problemOf(error), "robot");
+      if (current()) this.errors.show(problemOf(error), "robot");
       return;
     }
-    this.schedule();
+    this.fk.now();
   }
 
   private buildSliders(entry: RobotEntry): void {
@@ -208,7 +206,7 @@ export class RobotPage {
       this.positions.set(joint.name, display);
       if (from === "number") slider.value = String(display);
       else number.value = fixed(display, 1).replace("\u2212", "-");
-      this.schedule();
+      this.fk.now();
     };
     slider.addEventListener("input", () => set(Number(slider.value), "slider"));
     number.addEventListener("input", () => {
@@ -237,33 +235,18 @@ export class RobotPage {
     return { robot: entry.ref, joint_positions: jointPositions, contact, com_jacobian: false };
   }
 
-  /** Asks for FK of the current state: at most one request in flight, and the last state always wins. */
-  private schedule(): void {
-    if (this.inFlight) {
-      this.pending = true;
-      return;
-    }
-    void this.evaluate();
-  }
-
-  private async evaluate(): Promise<void> {
+  private async evaluate(run: Run): Promise<void> {
     const entry = this.entry;
     if (entry === undefined || this.fit === undefined) return;
-    this.inFlight = true;
-    this.pending = false;
-    const generation = this.generation;
     const request = this.request(entry);
     try {
       const response = await this.core.call("forward_kinematics", request);
-      if (generation === this.generation && this.fit !== undefined) {
+      if (!run.cancelled() && this.fit !== undefined) {
         this.render(request, response, this.fit);
         this.errors.clear("fk");
       }
     } catch (error) {
-      if (generation === this.generation) this.errors.show(problemOf(error), "fk");
-    } finally {
-      this.inFlight = false;
-      if (this.pending) this.schedule();
+      if (!run.cancelled()) this.errors.show(problemOf(error), "fk");
     }
   }
 

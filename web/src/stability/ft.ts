@@ -7,6 +7,7 @@
 // and plots against time. The soles are drawn as rectangles of the size
 // given here (the CSV carries no outline).
 import type { CoreClient } from "../core";
+import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf } from "../shared/errors";
 import { type InputUnit, fixed, mm } from "../shared/format";
@@ -130,9 +131,7 @@ export class FtSection {
   private frame: Frame | undefined;
   private instantLayer: SVGElement | undefined;
   private runs = 0;
-  private inFlight = false;
-  private pending = false;
-  private debounce: ReturnType<typeof setTimeout> | undefined;
+  private readonly scheduler = new LatestRequest((run) => this.run(run));
   private hover: number | null = null;
   /** Screen coordinates of the drawn paths' samples, for picking the sample under the pointer. */
   private screen: { x: Float64Array; y: Float64Array }[] = [];
@@ -179,7 +178,7 @@ export class FtSection {
     byId("ft-example").addEventListener("click", () => {
       const height = this.number("sensor_height_m") ?? 0;
       this.csv = { text: exampleCsv(height), name: `the example (generated in the page for a sensor height of ${fixed(height * 1000, 0)} mm)` };
-      this.schedule();
+      this.scheduler.now();
     });
     this.svg.addEventListener("mouseleave", () => this.setHover(null));
     this.svg.addEventListener("mousemove", (event) => this.pick(event));
@@ -203,7 +202,7 @@ export class FtSection {
   private async readFile(file: File): Promise<void> {
     try {
       this.csv = { text: await file.text(), name: file.name };
-      this.schedule();
+      this.scheduler.now();
     } catch (error) {
       this.errors.show(problemOf(error), SOURCE);
     }
@@ -211,18 +210,7 @@ export class FtSection {
 
   private changed(): void {
     if (this.csv === undefined) return;
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = setTimeout(() => this.schedule(), 350);
-  }
-
-  private schedule(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (this.inFlight) {
-      this.pending = true;
-      return;
-    }
-    void this.run();
+    this.scheduler.soon();
   }
 
   private locate(pointer: string): HTMLElement | null {
@@ -230,7 +218,7 @@ export class FtSection {
     return this.inputs.get(key)?.input ?? null;
   }
 
-  private async run(): Promise<void> {
+  private async run(run: Run): Promise<void> {
     const csv = this.csv;
     if (csv === undefined) return;
     const problems: { pointer: string; message: string }[] = [];
@@ -246,13 +234,11 @@ export class FtSection {
       this.errors.show({ title: "An input is not a number", detail: "A set-up field could not be read as a number; the CSV was not sent.", errors: problems }, SOURCE, (p) => this.locate(p));
       return;
     }
-    this.inFlight = true;
-    this.pending = false;
     this.status(`Reading ${csv.name}…`, "busy");
     const t0 = performance.now();
     try {
       const result = await this.core.call("ft_zmp_csv", { csv: csv.text, query: query as FtCsvQuery });
-      if (this.pending) return;
+      if (run.stale()) return;
       this.result = result;
       this.runs += 1;
       this.section.dataset.runs = String(this.runs);
@@ -262,7 +248,7 @@ export class FtSection {
       this.draw();
       this.status(`${csv.name}: ${result.samples.toLocaleString("en")} samples, computed in ${fixed(performance.now() - t0, 0)} ms.`, "ready");
     } catch (error) {
-      if (this.pending) return;
+      if (run.stale()) return;
       const problem = problemOf(error);
       this.errors.show({ ...problem, detail: `${csv.name}: ${problem.detail}` }, SOURCE, (p) => this.locate(p));
       for (const e of problem.errors ?? []) this.locate(e.pointer)?.closest(".field")?.classList.add("invalid");
@@ -270,9 +256,6 @@ export class FtSection {
       this.section.dataset.state = "failed";
       this.drawEmpty(`none: ${csv.name} was rejected (see the problem above)`);
       this.status(`${csv.name} was rejected: see the problem above.`, "failed");
-    } finally {
-      this.inFlight = false;
-      if (this.pending) this.schedule();
     }
   }
 

@@ -7,6 +7,7 @@
 // top view coloured by margin, margin-against-time plots, a scrubber and a
 // verdict. The plan checked is what the Push section pushes.
 import type { CoreClient } from "../core";
+import { LatestRequest, type Run } from "../shared/latest";
 import { badge } from "../shared/verdict";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf } from "../shared/errors";
@@ -24,7 +25,6 @@ import { el } from "../shared/svg";
 
 const SOURCE = "stability-plan";
 const GAIT_SOURCE = "gait";
-const DEBOUNCE_MS = 400;
 
 export const TRACE_LABEL: Record<TraceKey, string> = { zmp: "Implied ZMP", cp: "Capture point", mb: "Multibody ZMP" };
 const TRACE_COLOR: Record<TraceKey, string> = { zmp: "#db2777", cp: "#0e7490", mb: "#7c3aed" };
@@ -117,9 +117,7 @@ export class PlanCheck {
   private readonly plane: MarginPlane;
   private readonly plots: Record<"zmp" | "cp", SeriesPlot>;
   private result: Result | undefined;
-  private inFlight = false;
-  private pending = false;
-  private debounce: ReturnType<typeof setTimeout> | undefined;
+  private readonly scheduler = new LatestRequest((run) => this.run(run));
   private checks = 0;
   private frame = 0;
   private hover: number | null = null;
@@ -160,7 +158,7 @@ export class PlanCheck {
     });
     input.addEventListener("input", () => this.changed(false));
     this.showMultibody.addEventListener("change", () => this.draw());
-    byId("stab-plan-run").addEventListener("click", () => this.schedule());
+    byId("stab-plan-run").addEventListener("click", () => this.scheduler.now());
     this.slider.addEventListener("input", () => this.setFrame(Number(this.slider.value)));
 
     this.plane = new MarginPlane(
@@ -196,7 +194,7 @@ export class PlanCheck {
     }
     if (!this.started) {
       this.started = true;
-      this.schedule();
+      this.scheduler.now();
     }
   }
 
@@ -246,20 +244,8 @@ export class PlanCheck {
   }
 
   private changed(now: boolean): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (now) this.schedule();
-    else this.debounce = setTimeout(() => this.schedule(), DEBOUNCE_MS);
-  }
-
-  private schedule(): void {
-    if (this.debounce !== undefined) clearTimeout(this.debounce);
-    this.debounce = undefined;
-    if (this.inFlight) {
-      this.pending = true;
-      return;
-    }
-    void this.run();
+    if (now) this.scheduler.now();
+    else this.scheduler.soon();
   }
 
   private locate(pointer: string): HTMLElement | null {
@@ -269,7 +255,7 @@ export class PlanCheck {
     return null;
   }
 
-  private async run(): Promise<void> {
+  private async run(run: Run): Promise<void> {
     const read = this.request();
     this.required.removeAttribute("aria-invalid");
     this.required.closest(".field")?.classList.remove("invalid");
@@ -283,8 +269,6 @@ export class PlanCheck {
       return;
     }
     const { plan, required } = read;
-    this.inFlight = true;
-    this.pending = false;
     this.status("Checking the plan…", "busy");
     const t0 = performance.now();
     // The trajectory for the drawing needs no joint angles: the CoM IK is the multibody check's.
@@ -297,7 +281,7 @@ export class PlanCheck {
         this.core.call("gait_plan", drawn),
         this.models.get(plan.robot),
       ]);
-      if (this.pending) return; // A newer input is waiting: do not draw this one.
+      if (run.stale()) return; // A newer input is waiting: do not draw this one.
       const shown: ShownPlan = { role: "main", name: generatorLabel(plan.generator?.type ?? "lipm"), request: plan, gait, roundTripS: 0 };
       const t = gait.trajectory.t_s;
       const [zmpCheck, cpCheck] = check.checks;
@@ -323,7 +307,7 @@ export class PlanCheck {
       // The multibody ZMP, then its own check against the same polygons.
       try {
         const mb = await multibody;
-        if (this.pending) return;
+        if (run.stale()) return;
         const index: number[] = [];
         const points: number[][] = [];
         mb.zmp_m.forEach((p, i) => {
@@ -339,7 +323,7 @@ export class PlanCheck {
           });
           mbCheck = checked.checks[0];
         }
-        if (this.pending || this.result === undefined) return;
+        if (run.stale() || this.result === undefined) return;
         this.result.multibody = mb;
         this.result.multibodyCheck = mbCheck;
         this.result.traces.mb = mbCheck === undefined ? undefined : traceOf("mb", mbCheck, mb.zmp_m, t, index);
@@ -347,18 +331,15 @@ export class PlanCheck {
         this.draw();
         this.status(`${gait.plan.samples.toLocaleString("en")} samples: ZMP and capture point in ${fixed(firstMs, 0)} ms, the multibody ZMP in ${fixed(performance.now() - t0, 0)} ms in all.`, "ready");
       } catch (error) {
-        if (this.pending) return;
+        if (run.stale()) return;
         const problem = problemOf(error);
         this.errors.show({ ...problem, detail: `The multibody ZMP: ${problem.detail}` }, SOURCE, (p) => this.locate(p));
         this.status("The ZMP and capture point are checked; the multibody ZMP failed (see the problem above).", "failed");
       }
     } catch (error) {
-      if (this.pending) return;
+      if (run.stale()) return;
       this.errors.show(problemOf(error), SOURCE, (p) => this.locate(p));
       this.status("The check failed: see the problem above; the views show the last plan checked.", "failed");
-    } finally {
-      this.inFlight = false;
-      if (this.pending) this.schedule();
     }
   }
 

@@ -7,6 +7,7 @@
 // frame, moved to where the check puts it), the CoG, gravity's line and the
 // support extent; a gauge under the slope slider marks the limits.
 import type { CoreClient } from "../core";
+import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf, warningItems } from "../shared/errors";
 import { deg, degToRad, fixed, mm, radToDeg, signed } from "../shared/format";
@@ -69,8 +70,7 @@ export class StaticSection {
   private pose: Pose | undefined;
   private readonly angles: Record<PitchJoint, number> = { hip: 0, knee: 0, ankle: 0 };
   private sliders: Partial<Record<PitchJoint, { range: HTMLInputElement; number: HTMLInputElement }>> = {};
-  private inFlight = false;
-  private pending = false;
+  private readonly scheduler = new LatestRequest((run) => this.run(run));
   private checks = 0;
   /** The side view's window, per robot (so the drawing never rescales while the slope moves). */
   private window: { robot: string; half: number; z0: number; z1: number } | undefined;
@@ -86,21 +86,21 @@ export class StaticSection {
       const s = this.pose?.kneeSign ?? 1;
       this.setPose({ hip: -20 * s, knee: 40 * s, ankle: -20 * s });
     });
-    for (const id of ["static-contact-left", "static-contact-right"]) byId(id).addEventListener("change", () => this.schedule());
-    this.mu.addEventListener("input", () => this.schedule());
+    for (const id of ["static-contact-left", "static-contact-right"]) byId(id).addEventListener("change", () => this.scheduler.now());
+    this.mu.addEventListener("input", () => this.scheduler.now());
     this.mu.dataset.pointer = "/mu";
     this.slope.dataset.pointer = "/slope_rad";
     this.slope.min = String(-SLOPE_RANGE_DEG);
     this.slope.max = String(SLOPE_RANGE_DEG);
     this.slope.addEventListener("input", () => {
       this.slopeNumber.value = this.slope.value;
-      this.schedule();
+      this.scheduler.now();
     });
     this.slopeNumber.addEventListener("input", () => {
       const v = Number(this.slopeNumber.value);
       if (this.slopeNumber.value.trim() === "" || !Number.isFinite(v)) return;
       this.slope.value = String(v);
-      this.schedule();
+      this.scheduler.now();
     });
   }
 
@@ -119,7 +119,7 @@ export class StaticSection {
   show(): void {
     if (this.started) return;
     this.started = true;
-    this.schedule();
+    this.scheduler.now();
   }
 
   private selectRobot(id: string, check = true): void {
@@ -133,7 +133,7 @@ export class StaticSection {
       .filter((n) => n.startsWith("l_") || !n.startsWith("r_"))
       .join(", ")} (and the right leg's twins) together.`;
     this.buildSliders(this.pose);
-    if (check) this.schedule();
+    if (check) this.scheduler.now();
   }
 
   private buildSliders(pose: Pose): void {
@@ -161,14 +161,14 @@ export class StaticSection {
       range.addEventListener("input", () => {
         number.value = range.value;
         this.angles[key] = Number(range.value);
-        this.schedule();
+        this.scheduler.now();
       });
       number.addEventListener("input", () => {
         const v = Number(number.value);
         if (number.value.trim() === "" || !Number.isFinite(v)) return;
         range.value = String(v);
         this.angles[key] = Number(range.value);
-        this.schedule();
+        this.scheduler.now();
       });
       this.sliders[key] = { range, number };
       this.angles[key] = Number(range.value);
@@ -185,7 +185,7 @@ export class StaticSection {
       slider.number.value = slider.range.value;
       this.angles[key] = Number(slider.range.value);
     }
-    this.schedule();
+    this.scheduler.now();
   }
 
   private request(): { request: StaticRequest; joints: Record<string, number>; contact: SideName[] } | { problem: { title: string; detail: string; errors: { pointer: string; message: string }[] } } {
@@ -203,15 +203,6 @@ export class StaticSection {
     return { request, joints, contact };
   }
 
-  private schedule(): void {
-    if (!this.started) return;
-    if (this.inFlight) {
-      this.pending = true;
-      return;
-    }
-    void this.run();
-  }
-
   private locate(pointer: string): HTMLElement | null {
     if (pointer === "/mu") return this.mu;
     if (pointer === "/slope_rad") return this.slope;
@@ -220,7 +211,8 @@ export class StaticSection {
     return null;
   }
 
-  private async run(): Promise<void> {
+  private async run(run: Run): Promise<void> {
+    if (!this.started) return;
     const read = this.request();
     this.mu.closest(".field")?.classList.remove("invalid");
     if ("problem" in read) {
@@ -228,27 +220,22 @@ export class StaticSection {
       this.errors.show(read.problem, SOURCE, (p) => this.locate(p));
       return;
     }
-    this.inFlight = true;
-    this.pending = false;
     const robot = this.robotSelect.value;
     try {
       const [result, fk] = await Promise.all([
         this.core.call("static_check", read.request),
         this.core.call("forward_kinematics", { robot: { preset: robot }, joint_positions: read.joints, contact: read.contact, com_jacobian: false }),
       ]);
-      if (this.pending) return;
+      if (run.stale()) return;
       this.checks += 1;
       this.section.dataset.checks = String(this.checks);
       this.errors.clear(SOURCE);
       this.render(result, fk, read.request.slope_rad, robot);
     } catch (error) {
-      if (this.pending) return;
+      if (run.stale()) return;
       this.errors.show(problemOf(error), SOURCE, (p) => this.locate(p));
       this.section.dataset.verdict = "";
       byId("static-verdict").textContent = "—";
-    } finally {
-      this.inFlight = false;
-      if (this.pending) this.schedule();
     }
   }
 
