@@ -9,9 +9,9 @@ import { shortName } from "./catalogue";
 import { EffortInput } from "./inputs";
 import { html } from "../shared/dom";
 import type { EffortUnits } from "../shared/format";
-import type { ActuatorSpec } from "../shared/schema";
+import type { ActuatorSpec, FieldError } from "../shared/schema";
 
-type Problems = { pointer: string; message: string }[];
+type Problems = FieldError[];
 type Json = Record<string, unknown>;
 
 /** The custom actuator form: name, shape, ratings, mass. */

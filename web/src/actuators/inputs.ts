@@ -3,6 +3,7 @@
 // the wire's SI unit and re-shown when the unit changes, so toggling back
 // and forth never drifts. The conversions are `format.ts`'s.
 import { html } from "../shared/dom";
+import type { FieldError } from "../shared/schema";
 import { type EffortUnits, effortScale } from "../shared/format";
 
 /** Rounds away binary noise in a converted display value. */
@@ -56,7 +57,7 @@ export class EffortInput {
   }
 
   /** The value in wire units; undefined when empty. A field that is not a number is reported in `problems`. */
-  read(problems: { pointer: string; message: string }[], required = false): number | undefined {
+  read(problems: FieldError[], required = false): number | undefined {
     const text = this.input.value.trim();
     const pointer = this.input.dataset.pointer ?? "";
     if (this.input.validity.badInput || (text !== "" && !Number.isFinite(Number(text)))) {

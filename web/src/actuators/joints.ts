@@ -12,10 +12,10 @@ import { CustomForm } from "./custom";
 import { type DriveType, SEED_003_KNEE_MOTOR, fitsDrive } from "./state";
 import { html } from "../shared/dom";
 import type { EffortUnits } from "../shared/format";
-import { numberField, readNumber } from "../gait/form";
-import type { ActuatorRef, ActuatorSpec, DriveSpec, JointSizingIn, JointType } from "../shared/schema";
+import { numberField, readNumber } from "../shared/fields";
+import type { ActuatorRef, ActuatorSpec, DriveSpec, FieldError, JointSizingIn, JointType } from "../shared/schema";
 
-type Problems = { pointer: string; message: string }[];
+type Problems = FieldError[];
 type Json = Record<string, unknown>;
 
 export const NONE = "";

@@ -14,7 +14,7 @@ import type { CoreClient } from "../core";
 import { byId } from "../shared/dom";
 import { type ErrorBox, problemOf } from "../shared/errors";
 import { type EffortUnits, effortScale, fixed, radToDeg, sig4 } from "../shared/format";
-import type { DriveCurve, DriveEvaluateRequest } from "../shared/schema";
+import type { DriveCurve, DriveEvaluateRequest, FieldError } from "../shared/schema";
 import { SeriesPlot } from "../shared/series-plot";
 
 const SOURCE = "actuators-knee";
@@ -84,7 +84,7 @@ export class KneeCurves {
 
   private async run(run: Run): Promise<void> {
     if (!this.details.open) return;
-    const problems: { pointer: string; message: string }[] = [];
+    const problems: FieldError[] = [];
     const effort = this.effort.read(problems, true);
     const speed = this.speed.read(problems, true);
     if (problems.length > 0 || effort === undefined || speed === undefined) {

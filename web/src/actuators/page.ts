@@ -30,15 +30,15 @@ import { badge } from "../shared/verdict";
 import { byId, copyText, html, saveText } from "../shared/dom";
 import { type ErrorBox, type ShownProblem, problemOf } from "../shared/errors";
 import { DEFAULT_EFFORT_UNITS, type EffortUnits, fixed, sig4 } from "../shared/format";
-import { numberField, readNumber } from "../gait/form";
+import { numberField, readNumber } from "../shared/fields";
 import type { GaitInput } from "../gait/state";
 import { stateParam } from "../gait/state";
-import type { ActuatorSpec, GaitPlanRequest, RobotRef, SizingRequest } from "../shared/schema";
+import type { ActuatorSpec, FieldError, GaitPlanRequest, RobotRef, SizingRequest } from "../shared/schema";
 import { Models, planSummary } from "../stability/plan";
 
 const SOURCE = "actuators";
 
-type Problems = { pointer: string; message: string }[];
+type Problems = FieldError[];
 
 export class ActuatorsPage {
   private readonly section = byId<HTMLElement>("page-actuators");

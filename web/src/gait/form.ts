@@ -10,21 +10,10 @@
 import { byId, html } from "../shared/dom";
 import type { ShownProblem } from "../shared/errors";
 import { INPUT_UNITS, type InputUnit } from "../shared/format";
+import { type FieldSpec, getPointer, numberField, readNumber, setPointer } from "../shared/fields";
 import { GENERATOR_LIST, type GeneratorSpec, generatorSpec } from "./generators";
 import type { GaitInput } from "./state";
-import type { ComIkIn, ComIkMethod, GaitPlanRequest, GeneratorIn, RobotModel, RobotRef } from "../shared/schema";
-
-interface FieldSpec {
-  /** JSON pointer of the request field, e.g. `/walk/step_length_m`. */
-  pointer: string;
-  label: string;
-  unit: InputUnit;
-  /** Step of the arrows, in display units. */
-  step: number;
-  /** The core's default, shown when the field is empty (which leaves the value to the core). */
-  placeholder?: string;
-  title: string;
-}
+import type { ComIkIn, ComIkMethod, FieldError, GaitPlanRequest, GeneratorIn, RobotModel, RobotRef } from "../shared/schema";
 
 const WALK_FIELDS: FieldSpec[] = [
   { pointer: "/walk/steps", label: "Steps", unit: "count", step: 1, title: "Number of steps, 1–1000; the last one closes the feet side by side." },
@@ -100,49 +89,9 @@ export interface RobotOption {
   info: string;
 }
 
-export type PlanRole = "main" | "compare";
-
 type Json = Record<string, unknown>;
 
-/** The value at a JSON pointer of `root` (undefined where the path stops). */
-export function getPointer(root: unknown, pointer: string): unknown {
-  let node: unknown = root;
-  for (const part of pointer.split("/").slice(1)) {
-    if (node === null || typeof node !== "object") return undefined;
-    node = (node as Json)[part];
-  }
-  return node;
-}
-
-/** Sets the value at a JSON pointer of `root`, making the objects on the way. */
-export function setPointer(root: Json, pointer: string, value: unknown): void {
-  const parts = pointer.split("/").slice(1);
-  let node = root;
-  for (const part of parts.slice(0, -1)) {
-    const next = node[part];
-    if (next === null || typeof next !== "object") node[part] = {};
-    node = node[part] as Json;
-  }
-  const last = parts[parts.length - 1];
-  if (last !== undefined) node[last] = value;
-}
-
-/** A number input in a `.field` label: its unit after the label, its default as placeholder (the Stability page's inputs too). */
-export function numberField(spec: { label: string; unit: InputUnit; step: number; placeholder?: string; title: string }, pointer: string): {
-  field: HTMLLabelElement;
-  input: HTMLInputElement;
-} {
-  const input = html("input");
-  input.type = "number";
-  input.step = String(spec.step);
-  input.inputMode = "decimal";
-  input.dataset.pointer = pointer;
-  input.placeholder = spec.placeholder === undefined ? "" : `${spec.placeholder} (default)`;
-  const unit = INPUT_UNITS[spec.unit].label;
-  const caption = html("span", {}, spec.label, ...(unit === "" ? [] : [" ", html("small", { className: "unit-label", text: `[${unit}]` })]));
-  const field = html("label", { className: "field", title: spec.title }, caption, input);
-  return { field, input };
-}
+export type PlanRole = "main" | "compare";
 
 interface SettingInput {
   key: string;
@@ -197,7 +146,7 @@ class GeneratorControl {
   }
 
   /** The generator as the wire wants it; bad numbers are reported in `problems`. */
-  read(problems: { pointer: string; message: string }[]): GeneratorIn | null {
+  read(problems: FieldError[]): GeneratorIn | null {
     const spec = this.spec();
     if (spec === undefined) return null;
     const generator: Json = { type: spec.type };
@@ -272,7 +221,7 @@ class ComIkControl {
   }
 
   /** `com_ik` as the wire wants it, or null for none; bad numbers go to `problems`. */
-  read(problems: { pointer: string; message: string }[]): ComIkIn | null {
+  read(problems: FieldError[]): ComIkIn | null {
     const method = this.choice().method;
     if (method === null) return null;
     const out: Json = { method };
@@ -299,22 +248,6 @@ class ComIkControl {
     if (pointer === COM_IK || pointer === `${COM_IK}/method`) return this.select;
     return this.settings.find((s) => `${COM_IK}/${s.key}` === pointer)?.input ?? this.select;
   }
-}
-
-/** A number input's value in wire units; undefined when empty (the core's default) or not a number. */
-export function readNumber(input: HTMLInputElement, unit: InputUnit, problems: { pointer: string; message: string }[]): number | undefined {
-  if (input.validity.badInput) {
-    problems.push({ pointer: input.dataset.pointer ?? "", message: "not a number" });
-    return undefined;
-  }
-  const text = input.value.trim();
-  if (text === "") return undefined;
-  const display = Number(text);
-  if (!Number.isFinite(display)) {
-    problems.push({ pointer: input.dataset.pointer ?? "", message: `“${text}” is not a finite number` });
-    return undefined;
-  }
-  return INPUT_UNITS[unit].toWire(display);
 }
 
 export class GaitForm {
@@ -399,7 +332,7 @@ export class GaitForm {
 
   /** The input as the form holds it, or a problem for numbers that are not numbers. */
   read(): { input: GaitInput } | { problem: ShownProblem } {
-    const problems: { pointer: string; message: string }[] = [];
+    const problems: FieldError[] = [];
     const request: Json = { robot: this.robotOption()?.ref, walk: {} };
     for (const { spec, input } of this.fields.values()) {
       const value = readNumber(input, spec.unit, problems);

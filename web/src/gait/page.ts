@@ -6,6 +6,7 @@
 // plotted against time, and the figure draws the main plan's robot by
 // forward kinematics at every frame (`gait-fk.ts`).
 import type { CoreClient } from "../core";
+import { clamp } from "../shared/fields";
 import { LatestRequest, type Run } from "../shared/latest";
 import { byId, copyText, fileSafe, html, saveText } from "../shared/dom";
 import { type ErrorBox, problemOf, warningItems } from "../shared/errors";
@@ -342,7 +343,7 @@ export class GaitPage {
     const main = this.plans[0];
     if (main === undefined) return;
     const last = main.gait.plan.samples - 1;
-    this.frame = Math.max(0, Math.min(Math.round(k), last));
+    this.frame = clamp(Math.round(k), 0, last);
     if (keepPlaying) this.playback.restart();
     this.drawFrame();
   }

@@ -11,25 +11,16 @@ import type { CoreClient } from "../core";
 import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, type ShownProblem, problemOf } from "../shared/errors";
-import { type InputUnit, INPUT_UNITS, fixed, mm, radToDeg, sig4, small } from "../shared/format";
-import { getPointer, numberField, readNumber, setPointer } from "../gait/form";
+import { INPUT_UNITS, fixed, mm, radToDeg, sig4, small } from "../shared/format";
+import { clamp, type FieldSpec, getPointer, numberField, readNumber, setPointer } from "../shared/fields";
 import { type Window, drawParallelogram, fitWindow, toGravity } from "./figure";
 import { effortDisplay, peakRating, renderSizing, sizingHead } from "./sizing";
 import { Playback } from "../shared/playback";
 import { GAIT_DEFAULTS, PAPER, PAPER_SOURCE, PHASE_LEGEND } from "./state";
-import type { ActuatorSpec, ParallelogramGaitRequest, ParallelogramGaitResponse, ParallelogramPreset } from "../shared/schema";
+import type { ActuatorSpec, FieldError, ParallelogramGaitRequest, ParallelogramGaitResponse, ParallelogramPreset } from "../shared/schema";
 import { type PlotDecor, type PlotSeries, SeriesPlot } from "../shared/series-plot";
 
 const SOURCE = "parallelogram-gait";
-
-interface FieldSpec {
-  pointer: string;
-  label: string;
-  unit: InputUnit;
-  step: number;
-  placeholder: string;
-  title: string;
-}
 
 const FIELDS: readonly FieldSpec[] = [
   { pointer: "/step_length_m", label: "Step length", unit: "mm", step: 5, placeholder: "40", title: "How far each landing foot ends ahead of the stance foot (> 0); default 40 mm." },
@@ -178,7 +169,7 @@ export class GaitSection {
 
   /** The inputs as a request, or a problem for numbers that are not numbers. */
   read(): { request: ParallelogramGaitRequest } | { problem: ShownProblem } {
-    const problems: { pointer: string; message: string }[] = [];
+    const problems: FieldError[] = [];
     const request: Record<string, unknown> = {};
     for (const { spec, input } of this.inputs.values()) {
       const value = readNumber(input, spec.unit, problems);
@@ -329,7 +320,7 @@ export class GaitSection {
     };
     const dt = r.t_s.length > 1 ? (r.t_s[1] ?? 0) - (r.t_s[0] ?? 0) : GAIT_DEFAULTS.dt_s;
     const k = Math.round(r.min_margin_t_s / dt);
-    const at = Math.min(Math.max(k, 0), r.t_s.length - 1);
+    const at = clamp(k, 0, r.t_s.length - 1);
     const [lo = 0, hi = 0] = r.base_height_range_m;
     const mu = run.request.friction_coefficient ?? GAIT_DEFAULTS.friction_coefficient;
     const failing = r.sizing.joints.filter((j) => j.verdict === "fail");
@@ -503,7 +494,7 @@ export class GaitSection {
     if (run === undefined) return;
     const r = run.response;
     const n = r.t_s.length;
-    this.frame = Math.max(0, Math.min(Math.round(k), n - 1));
+    this.frame = clamp(Math.round(k), 0, n - 1);
     this.time.value = String(this.frame);
     this.drawFrame();
     for (const plot of this.plots) plot.setInstant(this.frame);

@@ -9,23 +9,14 @@ import type { CoreClient } from "../core";
 import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, type ShownProblem, problemOf } from "../shared/errors";
-import { type InputUnit, INPUT_UNITS, fixed, sig4 } from "../shared/format";
-import { getPointer, numberField, readNumber, setPointer } from "../gait/form";
+import { INPUT_UNITS, fixed, sig4 } from "../shared/format";
+import { type FieldSpec, getPointer, numberField, readNumber, setPointer } from "../shared/fields";
 import { peakRating, renderSizing, sizingHead } from "./sizing";
 import { PAPER, PAPER_SOURCE } from "./state";
-import type { ActuatorSpec, ParallelogramTurnRequest, ParallelogramTurnResponse } from "../shared/schema";
+import type { ActuatorSpec, FieldError, ParallelogramTurnRequest, ParallelogramTurnResponse } from "../shared/schema";
 import { SeriesPlot } from "../shared/series-plot";
 
 const SOURCE = "parallelogram-turn";
-
-interface FieldSpec {
-  pointer: string;
-  label: string;
-  unit: InputUnit;
-  step: number;
-  placeholder: string;
-  title: string;
-}
 
 const FIELDS: readonly FieldSpec[] = [
   { pointer: "/angle_rad", label: "Angle", unit: "deg", step: 5, placeholder: "30", title: "The turn, > 0 to the left, 0 < |angle| ≤ 180°; default 30° (the paper's)." },
@@ -112,7 +103,7 @@ export class TurnSection {
   }
 
   read(): { request: ParallelogramTurnRequest } | { problem: ShownProblem } {
-    const problems: { pointer: string; message: string }[] = [];
+    const problems: FieldError[] = [];
     const request: Record<string, unknown> = {};
     for (const { spec, input } of this.inputs.values()) {
       if (spec.pointer.startsWith("/profile")) continue;

@@ -11,12 +11,12 @@ import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf } from "../shared/errors";
 import { type InputUnit, fixed, mm } from "../shared/format";
-import { numberField, readNumber } from "../gait/form";
+import { numberField, readNumber } from "../shared/fields";
 import { SIDE_COLOR, soleAt } from "../gait/plan";
 import { fitPlane } from "../gait/plane";
 import { type Frame, clippedScene, drawGrid, niceStep, polygonPath, polyline } from "../shared/svg-frame";
 import { el } from "../shared/svg";
-import type { FtCsvQuery, FtZmpResponse, SideName } from "../shared/schema";
+import type { FieldError, FtCsvQuery, FtZmpResponse, SideName } from "../shared/schema";
 import { SeriesPlot } from "../shared/series-plot";
 
 const SOURCE = "stability-ft";
@@ -221,7 +221,7 @@ export class FtSection {
   private async run(run: Run): Promise<void> {
     const csv = this.csv;
     if (csv === undefined) return;
-    const problems: { pointer: string; message: string }[] = [];
+    const problems: FieldError[] = [];
     const query: Record<string, number> = {};
     for (const [key, { spec, input }] of this.inputs) {
       input.removeAttribute("aria-invalid");

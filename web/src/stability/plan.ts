@@ -12,12 +12,12 @@ import { badge } from "../shared/verdict";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf } from "../shared/errors";
 import { cm, fixed, mm } from "../shared/format";
-import { numberField, readNumber } from "../gait/form";
+import { clamp, numberField, readNumber } from "../shared/fields";
 import { solesOf } from "../gait/page";
 import { type ShownPlan, SUPPORT_FILL, type Soles, phaseAt } from "../gait/plan";
 import { type GaitInput, PRESETS } from "../gait/state";
 import { GENERATOR_LIST, generatorLabel, generatorSpec } from "../gait/generators";
-import type { GaitPlanRequest, MultibodyZmpResponse, Problem, RobotModel, RobotRef, SeriesCheckOut, ZmpCheckResponse } from "../shared/schema";
+import type { FieldError, GaitPlanRequest, MultibodyZmpResponse, Problem, RobotModel, RobotRef, SeriesCheckOut, ZmpCheckResponse } from "../shared/schema";
 import { CloseUp, MarginPlane, type MarginTrace, TRACE_STYLE, type TraceKey, traceKey, traceMarker } from "./plane";
 import { SeriesPlot } from "../shared/series-plot";
 import { OUTSIDE, UNDER, marginBins, marginClass, marginColor, scaleLegend } from "./scale";
@@ -232,12 +232,12 @@ export class PlanCheck {
   }
 
   /** The request to check: the source's plan, with the selected generator (its settings kept when it is the source's own). */
-  private request(): { plan: GaitPlanRequest; required: number | null } | { problem: Problem | { title: string; detail: string; errors?: { pointer: string; message: string }[] } } {
+  private request(): { plan: GaitPlanRequest; required: number | null } | { problem: Problem | { title: string; detail: string; errors?: FieldError[] } } {
     const plan = this.sourceRequest();
     if (plan === undefined) return { problem: { title: "No plan to check", detail: "The Gait page has not planned a walk yet: plan one there, or pick a preset." } };
     const type = this.generator.value;
     if (plan.generator?.type !== type) plan.generator = { type } as GaitPlanRequest["generator"];
-    const problems: { pointer: string; message: string }[] = [];
+    const problems: FieldError[] = [];
     const required = readNumber(this.required, "mm", problems);
     if (problems.length > 0) return { problem: { title: "An input is not a number", detail: "The required margin could not be read as a number; nothing was checked.", errors: problems } };
     return { plan, required: required ?? null };
@@ -387,7 +387,7 @@ export class PlanCheck {
 
   private setFrame(k: number): void {
     const last = (this.result?.shown.gait.plan.samples ?? 1) - 1;
-    this.frame = Math.max(0, Math.min(Math.round(k), last));
+    this.frame = clamp(Math.round(k), 0, last);
     this.slider.value = String(this.frame);
     this.showInstant();
   }

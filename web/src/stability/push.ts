@@ -9,30 +9,25 @@
 import type { CoreClient } from "../core";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf } from "../shared/errors";
-import { type InputUnit, fixed, mm } from "../shared/format";
-import { numberField, readNumber } from "../gait/form";
+import { fixed, mm } from "../shared/format";
+import { type FieldSpec, numberField, readNumber } from "../shared/fields";
 import { fitPlane, footprints, placements, PLANE_TITLES } from "../gait/plane";
 import { soleAt } from "../gait/plan";
 import { clippedScene, drawGrid, niceStep, polyline } from "../shared/svg-frame";
 import { comMarker, el } from "../shared/svg";
-import type { PushRequest, PushResponse } from "../shared/schema";
+import type { FieldError, PushRequest, PushResponse } from "../shared/schema";
 import { type CheckedPlan, planSummary } from "./plan";
 import { SeriesPlot } from "../shared/series-plot";
 
 const SOURCE = "stability-push";
 
-interface FieldSpec {
+interface PushField extends FieldSpec {
   id: string;
-  pointer: string;
-  label: string;
-  unit: InputUnit;
-  step: number;
+  /** The field's first value (display units). */
   value: string;
-  placeholder?: string;
-  title: string;
 }
 
-const FIELDS: readonly FieldSpec[] = [
+const FIELDS: readonly PushField[] = [
   { id: "push-impulse", pointer: "/push/impulse_ns", label: "Impulse", unit: "ns", step: 0.1, value: "1", title: "The push's impulse (≥ 0): the CoM velocity jumps by impulse / mass." },
   { id: "push-direction", pointer: "/push/direction_rad", label: "Direction", unit: "deg", step: 15, value: "90", placeholder: "0", title: "In the ground plane, from world +x: 0° pushes forward, 90° to the left." },
   { id: "push-time", pointer: "/push/t_s", label: "Time", unit: "s", step: 0.05, value: "2.4", title: "When, rounded to a sample of the plan." },
@@ -53,7 +48,7 @@ function planned(columns: readonly Float64Array[], axis: number, k: number): num
 }
 
 export class PushSection {
-  private readonly inputs = new Map<string, { spec: FieldSpec; input: HTMLInputElement }>();
+  private readonly inputs = new Map<string, { spec: PushField; input: HTMLInputElement }>();
   private readonly atCursor = byId<HTMLInputElement>("push-at-cursor");
   private readonly runButton = byId<HTMLButtonElement>("push-run");
   private readonly limitButton = byId<HTMLButtonElement>("push-limit");
@@ -109,11 +104,11 @@ export class PushSection {
     return null;
   }
 
-  private request(findLimit: boolean): PushRequest | { title: string; detail: string; errors?: { pointer: string; message: string }[] } {
+  private request(findLimit: boolean): PushRequest | { title: string; detail: string; errors?: FieldError[] } {
     const plan = this.plan;
     if (plan === undefined) return { title: "No plan to push", detail: "Run the plan check first: the push acts on the plan it checked." };
     this.syncCursor();
-    const problems: { pointer: string; message: string }[] = [];
+    const problems: FieldError[] = [];
     const value = (id: string): number | undefined => {
       const entry = this.inputs.get(id);
       return entry === undefined ? undefined : readNumber(entry.input, entry.spec.unit, problems);

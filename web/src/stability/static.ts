@@ -11,11 +11,11 @@ import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf, warningItems } from "../shared/errors";
 import { deg, degToRad, fixed, mm, radToDeg, signed } from "../shared/format";
-import { readNumber } from "../gait/form";
+import { clamp, readNumber } from "../shared/fields";
 import { Frame, clippedScene, drawGrid, niceStep, polygonPath } from "../shared/svg-frame";
 import { comMarker, el } from "../shared/svg";
 import { linkSides } from "../robot/views";
-import type { ForwardKinematicsResponse, RobotSummary, SideName, StaticRequest, StaticResponse } from "../shared/schema";
+import type { FieldError, ForwardKinematicsResponse, RobotSummary, SideName, StaticRequest, StaticResponse } from "../shared/schema";
 
 const SOURCE = "stability-static";
 const SLOPE_RANGE_DEG = 30;
@@ -188,14 +188,14 @@ export class StaticSection {
     this.scheduler.now();
   }
 
-  private request(): { request: StaticRequest; joints: Record<string, number>; contact: SideName[] } | { problem: { title: string; detail: string; errors: { pointer: string; message: string }[] } } {
+  private request(): { request: StaticRequest; joints: Record<string, number>; contact: SideName[] } | { problem: { title: string; detail: string; errors: FieldError[] } } {
     const robot = this.robotSelect.value;
     const joints: Record<string, number> = {};
     for (const key of Object.keys(PITCH) as PitchJoint[]) for (const name of this.pose?.joints[key] ?? []) joints[name] = degToRad(this.angles[key]);
     const contact: SideName[] = [];
     if (byId<HTMLInputElement>("static-contact-left").checked) contact.push("left");
     if (byId<HTMLInputElement>("static-contact-right").checked) contact.push("right");
-    const problems: { pointer: string; message: string }[] = [];
+    const problems: FieldError[] = [];
     const mu = readNumber(this.mu, "plain", problems);
     if (problems.length > 0) return { problem: { title: "An input is not a number", detail: "μ could not be read as a number; nothing was checked.", errors: problems } };
     const request: StaticRequest = { pose: { robot: { preset: robot }, joint_positions: joints, contact }, slope_rad: degToRad(Number(this.slope.value)) };
@@ -275,7 +275,7 @@ export class StaticSection {
     const width = 1000;
     const inset = 10; // The range input's thumb half-width, so the scale lines up with the track.
     const x = (d: number): number => inset + ((d + SLOPE_RANGE_DEG) / (2 * SLOPE_RANGE_DEG)) * (width - 2 * inset);
-    const clampDeg = (d: number): number => Math.max(-SLOPE_RANGE_DEG, Math.min(SLOPE_RANGE_DEG, d));
+    const clampDeg = (d: number): number => clamp(d, -SLOPE_RANGE_DEG, SLOPE_RANGE_DEG);
     svg.setAttribute("viewBox", `0 0 ${width} 66`);
     const tipF = r.tip_forward_rad == null ? -Infinity : radToDeg(r.tip_forward_rad);
     const tipB = r.tip_backward_rad == null ? Infinity : radToDeg(r.tip_backward_rad);
