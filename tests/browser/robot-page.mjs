@@ -9,7 +9,11 @@
 // in a worker), moves the left knee to −60°, and checks that the CoM readout
 // and the side view change. It then imports a URDF (first with a wrong foot,
 // which must show a problem in the error box, then correctly), takes a
-// full-page screenshot of the FORREST state, and prints one JSON line.
+// full-page screenshot of the FORREST state, and plans the imported model
+// on the Gait page: its permalink must be compressed (`z1.`), carry the
+// model, be under half the old encoding's length (base64url JSON;
+// both lengths are reported), and restore the same state in a new page —
+// as must the same state in the old encoding. It prints one JSON line.
 // It fails (exit 1, reason on stderr) on any request to another host, any
 // request to the API, any console error or warning, any page error, an
 // unchanged readout or figure, or a wait longer than 15 s.
@@ -30,8 +34,27 @@ function figureOf(page, selector) {
   );
 }
 
+/** Waits until the Gait page is idle (its status ready or failed). */
+async function gaitIdle(page, what) {
+  try {
+    await page.waitForFunction(() => ["ready", "failed"].includes(document.querySelector("#gait-status")?.dataset.state ?? ""), null, { timeout: WAIT_MS });
+  } catch {
+    await fail(`${what}: the Gait page is still busy (${await page.textContent("#gait-status")})`);
+  }
+}
+
+/** A compressed permalink state (`z1.` + base64url deflate-raw JSON), decoded in the page. */
+function linkState(page, param) {
+  return page.evaluate(async (p) => {
+    const base64 = p.slice(3).replaceAll("-", "+").replaceAll("_", "/");
+    const bytes = Uint8Array.from(atob(base64 + "=".repeat((4 - (base64.length % 4)) % 4)), (c) => c.charCodeAt(0));
+    const json = await new Response(new Blob([bytes]).stream().pipeThrough(new DecompressionStream("deflate-raw"))).text();
+    return JSON.parse(json);
+  }, param);
+}
+
 async function run() {
-  const { context, page, guards } = await launch(baseUrl);
+  const { context, page, watch, guards } = await launch(baseUrl);
   await page.goto(baseUrl.href, { waitUntil: "load", timeout: WAIT_MS });
   await page.waitForSelector('#robot-select option[value="forrest"]', { state: "attached" });
   await page.selectOption("#robot-select", "forrest");
@@ -92,6 +115,47 @@ async function run() {
   await page.waitForFunction((before) => document.querySelector("#com-readout")?.textContent !== before, comAfter);
   const comUrdf = await page.textContent("#com-readout");
 
+  // The imported model on the Gait page, and its permalink: compressed, it
+  // carries the whole model, restores it, and is much shorter than the old
+  // encoding (base64url JSON), which still opens.
+  await page.evaluate(() => {
+    location.hash = "#/gait";
+  });
+  await page.waitForSelector('#gait-robot option[value^="model:"]', { state: "attached" });
+  await gaitIdle(page, "the first Gait plan");
+  const firstLink = await page.inputValue("#gait-permalink");
+  await page.selectOption("#gait-robot", { index: await page.$$eval("#gait-robot option", (options) => options.findIndex((o) => o.value.startsWith("model:"))) });
+  // The small model's legs reach 0.29 m and have fewer than 6 joints: walk
+  // it at a 0.25 m CoM height, without CoM IK.
+  await page.fill('[data-pointer="/com_height_m"]', "250");
+  await page.selectOption("#gait-com-ik", "");
+  await page.click("#gait-run");
+  await page.waitForFunction((before) => document.querySelector("#gait-permalink")?.value !== before, firstLink);
+  await gaitIdle(page, "the imported model's plan");
+  const link = await page.inputValue("#gait-permalink");
+  const param = new URL(link).hash.split("?s=")[1] ?? "";
+  if (!param.startsWith("z1.")) await fail(`the permalink's state is not compressed: ${param.slice(0, 20)}…`);
+  const state = await linkState(page, param);
+  if (state.request?.robot?.model?.links === undefined) await fail("the permalink does not carry the imported model");
+  const oldParam = Buffer.from(JSON.stringify(state)).toString("base64url");
+  const lengths = { compressed: param.length, old: oldParam.length };
+  process.stderr.write(`robot-page: the URDF state's permalink: ${lengths.compressed} characters compressed, ${lengths.old} in the old encoding\n`);
+  if (!(lengths.compressed * 2 < lengths.old)) await fail(`the compressed permalink (${lengths.compressed}) is not much shorter than the old one (${lengths.old})`);
+  await context.setOffline(false);
+  const restored = {};
+  for (const [format, p] of [["compressed", param], ["old", oldParam]]) {
+    const other = await context.newPage();
+    watch(other);
+    await other.goto(new URL(`#/gait?s=${p}`, baseUrl).href, { waitUntil: "load", timeout: WAIT_MS });
+    await other.waitForFunction(() => document.querySelector("#gait-permalink")?.value.includes("?s=z1."));
+    await gaitIdle(other, `the ${format} link's plan`);
+    const again = await linkState(other, new URL(await other.inputValue("#gait-permalink")).hash.split("?s=")[1] ?? "");
+    if (JSON.stringify(again) !== JSON.stringify(state)) await fail(`the ${format} link did not restore the state: ${JSON.stringify(again).slice(0, 200)}`);
+    if (!(await other.$eval("#error-box", (box) => box.hidden))) await fail(`the ${format} link shows a problem: ${await other.textContent("#error-box")}`);
+    restored[format] = true;
+    await other.close();
+  }
+
   await finish(guards);
   if (comAfter === comBefore) await fail("the CoM readout did not change");
 
@@ -102,6 +166,7 @@ async function run() {
       comAfter,
       offlineAfterLoad: true,
       urdfImport: { com: comUrdf, warnings: importWarnings },
+      urdfPermalink: { lengths, restored },
       screenshot: screenshotPath,
       foreignRequests: guards.foreignRequests,
       consoleErrors: guards.consoleErrors,

@@ -39,11 +39,11 @@ function route(errors: ErrorBox): void {
   // A problem belongs to the page that raised it.
   if (shownRoute !== undefined && shownRoute !== active) errors.clear();
   shownRoute = active;
-  if (active === "gait") gaitPage?.show(location.hash);
+  if (active === "gait") void gaitPage?.show(location.hash);
   else gaitPage?.hide();
   if (active === "stability") stabilityPage?.show();
-  if (active === "actuators") actuatorsPage?.show(location.hash);
-  if (active === "parallelogram") parallelogramPage?.show(location.hash);
+  if (active === "actuators") void actuatorsPage?.show(location.hash);
+  if (active === "parallelogram") void parallelogramPage?.show(location.hash);
 }
 
 async function main(): Promise<void> {
@@ -68,10 +68,10 @@ async function main(): Promise<void> {
     stabilityPage = stability;
     actuatorsPage = actuators;
     parallelogramPage = parallelogram;
-    if (currentRoute() === "gait") gait.show(location.hash);
+    if (currentRoute() === "gait") void gait.show(location.hash);
     if (currentRoute() === "stability") stability.show();
-    if (currentRoute() === "actuators") actuators.show(location.hash);
-    if (currentRoute() === "parallelogram") parallelogram.show(location.hash);
+    if (currentRoute() === "actuators") void actuators.show(location.hash);
+    if (currentRoute() === "parallelogram") void parallelogram.show(location.hash);
   } catch (error) {
     if (status !== null) {
       status.textContent = "WebAssembly core unavailable";

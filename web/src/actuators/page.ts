@@ -32,7 +32,7 @@ import { type ErrorBox, type ShownProblem, problemOf } from "../shared/errors";
 import { DEFAULT_EFFORT_UNITS, type EffortUnits, fixed, sig4 } from "../shared/format";
 import { numberField, readNumber } from "../shared/fields";
 import type { GaitInput } from "../gait/state";
-import { stateParam } from "../gait/state";
+import { stateParam } from "../shared/permalink";
 import type { ActuatorSpec, FieldError, GaitPlanRequest, RobotRef, SizingRequest } from "../shared/schema";
 import { Models, planSummary } from "../stability/plan";
 
@@ -57,6 +57,8 @@ export class ActuatorsPage {
   private plan: GaitPlanRequest | undefined;
   private sized: Sized | undefined;
   private param: string | null = null;
+  /** The permalink's encoding after a unit toggle (asynchronous): the newest wins. */
+  private readonly linking = new Latest();
   private started = false;
   private shownOnce = false;
   private readonly scheduler = new LatestRequest((run) => this.run(run));
@@ -148,7 +150,7 @@ export class ActuatorsPage {
    * The router shows the page: restores a `#/actuators?s=…` link and sizes
    * it; without one, sizes the first preset the first time.
    */
-  show(hash: string): void {
+  async show(hash: string): Promise<void> {
     if (!this.started) return;
     const gait = this.gaitInput();
     const option = [...this.source.options].find((o) => o.value === GAIT_SOURCE);
@@ -158,7 +160,7 @@ export class ActuatorsPage {
     }
     const param = stateParam(hash);
     if (param !== null && param !== this.param) {
-      const decoded = decodeActuators(param);
+      const decoded = await decodeActuators(param);
       if ("error" in decoded) {
         this.errors.show({ title: "The link cannot be read", detail: `The link's state was ignored: ${decoded.error}.` }, SOURCE);
       } else {
@@ -309,13 +311,16 @@ export class ActuatorsPage {
       const response = await this.core.call("size_actuators", request);
       const elapsed = performance.now() - t0;
       if (run.stale()) return; // A newer input is waiting: do not draw this one.
+      const param = await encodeActuators({ source: this.source.value, request, units: this.units() });
+      if (run.stale()) return;
       this.sized = { request, response };
       this.runs += 1;
       this.section.dataset.runs = String(this.runs);
       this.section.dataset.verdict = response.verdict;
       this.section.dataset.sizingMs = fixed(elapsed, 0);
       this.errors.clear(SOURCE);
-      this.param = encodeActuators({ source: this.source.value, request, units: this.units() });
+      this.linking.next();
+      this.param = param;
       this.renderTable();
       this.renderReadouts(elapsed);
       this.drawPlots();
@@ -342,8 +347,12 @@ export class ActuatorsPage {
     if (this.sized !== undefined) this.renderReadouts(Number(this.section.dataset.sizingMs ?? 0));
     this.drawPlots();
     if (this.sized !== undefined) {
-      this.param = encodeActuators({ source: this.source.value, request: this.sized.request, units });
-      this.syncUrl();
+      const current = this.linking.next();
+      void encodeActuators({ source: this.source.value, request: this.sized.request, units }).then((param) => {
+        if (!current()) return; // A newer link is on its way.
+        this.param = param;
+        this.syncUrl();
+      });
     }
   }
 

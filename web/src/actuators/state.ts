@@ -3,10 +3,10 @@
 // The input is the `POST /v1/actuators/size` request exactly as it is sent
 // (SI units; `series` is the page's own and left out), plus which source the
 // plan came from and the display units. A permalink is `#/actuators?s=`
-// followed by that JSON in base64url (the Gait page's encoding); opening it
+// followed by that JSON, compressed (`shared/permalink`); opening it
 // restores every joint's drive and actuator and re-sizes.
 import { DEFAULT_EFFORT_UNITS, type EffortUnits } from "../shared/format";
-import { fromBase64Url, toBase64Url } from "../gait/state";
+import { decodeState, encodeState } from "../shared/permalink";
 import type { ActuatorSpec, DriveSpec, GaitPlanRequest, JointSizingIn, SizingRequest } from "../shared/schema";
 
 export type DriveType = DriveSpec["type"];
@@ -126,17 +126,17 @@ export function fitsDrive(kind: ActuatorSpec["kind"], drive: DriveType): boolean
 const VERSION = 1;
 
 /** The `s` parameter of a permalink. */
-export function encodeActuators(input: ActuatorsInput): string {
-  return toBase64Url(JSON.stringify({ v: VERSION, source: input.source, request: input.request, units: input.units }));
+export function encodeActuators(input: ActuatorsInput): Promise<string> {
+  return encodeState({ v: VERSION, source: input.source, request: input.request, units: input.units });
 }
 
 /** Reads an `s` parameter. Only the envelope is checked here; the request is the core's to judge. */
-export function decodeActuators(text: string): ActuatorsInput | { error: string } {
+export async function decodeActuators(text: string): Promise<ActuatorsInput | { error: string }> {
   let parsed: unknown;
   try {
-    parsed = JSON.parse(fromBase64Url(text));
-  } catch {
-    return { error: "the link's state is not base64url-encoded JSON (was it cut short?)" };
+    parsed = await decodeState(text);
+  } catch (error) {
+    return { error: error instanceof Error ? error.message : String(error) };
   }
   if (parsed === null || typeof parsed !== "object") return { error: "the link's state is not a JSON object" };
   const { v, source, request, units } = parsed as { v?: unknown; source?: unknown; request?: unknown; units?: unknown };

@@ -19,7 +19,8 @@ import { PLAN_DASH, phaseAt, QUANTITIES, type ShownPlan, type Soles } from "./pl
 import { PlanePlot } from "./plane";
 import { Playback } from "../shared/playback";
 import { TimePlots } from "./plots";
-import { compareRequest, decodeInput, encodeInput, type GaitInput, PRESETS, stateParam } from "./state";
+import { compareRequest, decodeInput, encodeInput, type GaitInput, PRESETS } from "./state";
+import { stateParam } from "../shared/permalink";
 import { generatorLabel, generatorSpec } from "./generators";
 import type { DiagnosticsOut, GaitPlanRequest, Problem, RobotModel, RobotRef, SideName } from "../shared/schema";
 
@@ -184,11 +185,11 @@ export class GaitPage {
    * The router shows the page: restores the input of a `#/gait?s=…` link and
    * plans it; without one, plans the first preset the first time.
    */
-  show(hash: string): void {
+  async show(hash: string): Promise<void> {
     if (!this.started) return;
     const param = stateParam(hash);
     if (param !== null && param !== this.param) {
-      const decoded = decodeInput(param);
+      const decoded = await decodeInput(param);
       if ("error" in decoded) {
         this.errors.show({ title: "The link cannot be read", detail: `The link's state was ignored: ${decoded.error}.` }, ERROR_SOURCE);
       } else {
@@ -234,7 +235,7 @@ export class GaitPage {
       return;
     }
     const input = read.input;
-    this.param = encodeInput(input);
+    this.param = await encodeInput(input);
     this.status(input.compare === null ? "Planning…" : "Planning both generators…", "busy");
     const requests: [PlanRole, GaitPlanRequest][] = [["main", input.request]];
     const other = compareRequest(input);

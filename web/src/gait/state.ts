@@ -3,10 +3,11 @@
 // The input is the `POST /v1/gait/plan` request of the main plan, exactly as
 // it is sent (SI units, fields left out where the core's default applies),
 // plus the generator to compare with. A permalink is `#/gait?s=` followed by
-// that JSON in base64url; loading it restores every field and runs the plan.
+// that JSON, compressed (`shared/permalink`); loading it restores every field and runs the plan.
 // The CoM IK option (`com_ik`) is a field of the request like any other, so
 // links carry it, and the comparison plan (the same request with another
 // generator) is solved with it too; links from before it have none.
+import { decodeState, encodeState } from "../shared/permalink";
 import type { GaitPlanRequest, GeneratorIn } from "../shared/schema";
 
 export interface GaitInput {
@@ -88,35 +89,21 @@ export function compareRequest(input: GaitInput): GaitPlanRequest | null {
   return input.compare === null ? null : { ...input.request, generator: input.compare };
 }
 
-/** UTF-8 text as base64url without padding (the permalinks' encoding; the Actuators page's too). */
-export function toBase64Url(text: string): string {
-  let binary = "";
-  for (const byte of new TextEncoder().encode(text)) binary += String.fromCharCode(byte);
-  return btoa(binary).replaceAll("+", "-").replaceAll("/", "_").replace(/=+$/, "");
-}
-
-/** The inverse of `toBase64Url`; throws on text that is not base64url-encoded UTF-8. */
-export function fromBase64Url(text: string): string {
-  const base64 = text.replaceAll("-", "+").replaceAll("_", "/");
-  const binary = atob(base64 + "=".repeat((4 - (base64.length % 4)) % 4));
-  return new TextDecoder("utf-8", { fatal: true }).decode(Uint8Array.from(binary, (c) => c.charCodeAt(0)));
-}
-
 /** The `s` parameter of a permalink. */
-export function encodeInput(input: GaitInput): string {
-  return toBase64Url(JSON.stringify({ v: VERSION, request: input.request, compare: input.compare }));
+export function encodeInput(input: GaitInput): Promise<string> {
+  return encodeState({ v: VERSION, request: input.request, compare: input.compare });
 }
 
 /**
  * Reads an `s` parameter. Only the envelope is checked here; the request
  * itself is the core's to judge, and its problems show like any other.
  */
-export function decodeInput(text: string): GaitInput | { error: string } {
+export async function decodeInput(text: string): Promise<GaitInput | { error: string }> {
   let parsed: unknown;
   try {
-    parsed = JSON.parse(fromBase64Url(text));
-  } catch {
-    return { error: "the link's state is not base64url-encoded JSON (was it cut short?)" };
+    parsed = await decodeState(text);
+  } catch (error) {
+    return { error: error instanceof Error ? error.message : String(error) };
   }
   if (parsed === null || typeof parsed !== "object") return { error: "the link's state is not a JSON object" };
   const { v, request, compare } = parsed as { v?: unknown; request?: unknown; compare?: unknown };
@@ -124,11 +111,4 @@ export function decodeInput(text: string): GaitInput | { error: string } {
   if (request === null || typeof request !== "object" || Array.isArray(request)) return { error: "the link's state has no request object" };
   if (compare != null && (typeof compare !== "object" || Array.isArray(compare))) return { error: "the link's comparison generator is not an object" };
   return { request: request as GaitPlanRequest, compare: (compare ?? null) as GeneratorIn | null };
-}
-
-/** The `s` parameter of a `#/gait?s=…` hash, if any. */
-export function stateParam(hash: string): string | null {
-  const query = hash.indexOf("?");
-  if (query < 0) return null;
-  return new URLSearchParams(hash.slice(query + 1)).get("s");
 }

@@ -13,7 +13,8 @@ import type { CoreClient } from "../core";
 import { byId, copyText, saveText } from "../shared/dom";
 import type { ErrorBox } from "../shared/errors";
 import { fixed } from "../shared/format";
-import { stateParam } from "../gait/state";
+import { Latest } from "../shared/latest";
+import { stateParam } from "../shared/permalink";
 import { ConfigExplorer } from "./config";
 import { GaitSection, gaitCsv } from "./gait";
 import { type ParallelogramInput, decodeParallelogram, encodeParallelogram } from "./state";
@@ -29,6 +30,8 @@ export class ParallelogramPage {
   private readonly turn: TurnSection;
   private preset: ParallelogramPreset | undefined;
   private param: string | null = null;
+  /** The permalink's encoding (asynchronous): the newest wins. */
+  private readonly linking = new Latest();
   private started = false;
   private shownOnce = false;
 
@@ -36,7 +39,7 @@ export class ParallelogramPage {
     private readonly core: CoreClient,
     private readonly errors: ErrorBox,
   ) {
-    const changed = (): void => this.syncUrl();
+    const changed = (): void => void this.syncUrl();
     this.config = new ConfigExplorer(core, errors, changed);
     this.gait = new GaitSection(core, errors, () => {
       byId<HTMLButtonElement>("pg-download-csv").disabled = false;
@@ -90,11 +93,11 @@ export class ParallelogramPage {
   }
 
   /** The router shows the page: restores a `#/parallelogram?s=…` link, or runs the defaults the first time. */
-  show(hash: string): void {
+  async show(hash: string): Promise<void> {
     if (!this.started || this.preset === undefined) return;
     const param = stateParam(hash);
     if (param !== null && param !== this.param) {
-      const decoded = decodeParallelogram(param);
+      const decoded = await decodeParallelogram(param);
       if ("error" in decoded) {
         this.errors.show({ title: "The link cannot be read", detail: `The link's state was ignored: ${decoded.error}.` }, SOURCE);
       } else {
@@ -112,7 +115,7 @@ export class ParallelogramPage {
       this.turn.refresh();
       return;
     }
-    this.syncUrl();
+    void this.syncUrl();
   }
 
   private restore(input: ParallelogramInput, first: boolean): void {
@@ -141,8 +144,11 @@ export class ParallelogramPage {
   }
 
   /** Keeps the address bar (and the permalink box) on the inputs last run. */
-  private syncUrl(): void {
-    this.param = encodeParallelogram(this.input());
+  private async syncUrl(): Promise<void> {
+    const current = this.linking.next();
+    const param = await encodeParallelogram(this.input());
+    if (!current()) return; // A newer link is on its way.
+    this.param = param;
     byId<HTMLInputElement>("pg-permalink").value = this.permalink();
     byId<HTMLButtonElement>("pg-copy-link").disabled = false;
     byId<HTMLButtonElement>("pg-download-config-json").disabled = this.config.solved === undefined;

@@ -6,9 +6,9 @@
 // configuration explorer's `POST /v1/parallelogram/configuration`, the
 // static gait's `POST /v1/parallelogram/gait` and the turn's
 // `POST /v1/parallelogram/turn`. A permalink is `#/parallelogram?s=`
-// followed by that JSON in base64url (the Gait page's encoding); opening it
+// followed by that JSON, compressed (`shared/permalink`); opening it
 // restores every input and re-runs the three.
-import { fromBase64Url, toBase64Url } from "../gait/state";
+import { decodeState, encodeState } from "../shared/permalink";
 import type { ParallelogramConfigurationRequest, ParallelogramGaitRequest, ParallelogramTurnRequest } from "../shared/schema";
 
 /** The page's whole input. */
@@ -80,19 +80,19 @@ export const DEFAULT_CONFIG: ParallelogramConfigurationRequest = {
 const VERSION = 1;
 
 /** The `s` parameter of a permalink. */
-export function encodeParallelogram(input: ParallelogramInput): string {
-  return toBase64Url(JSON.stringify({ v: VERSION, config: input.config, gait: input.gait, turn: input.turn }));
+export function encodeParallelogram(input: ParallelogramInput): Promise<string> {
+  return encodeState({ v: VERSION, config: input.config, gait: input.gait, turn: input.turn });
 }
 
 const isObject = (value: unknown): value is Record<string, unknown> => value !== null && typeof value === "object" && !Array.isArray(value);
 
 /** Reads an `s` parameter. Only the envelope is checked here; the requests are the core's to judge. */
-export function decodeParallelogram(text: string): ParallelogramInput | { error: string } {
+export async function decodeParallelogram(text: string): Promise<ParallelogramInput | { error: string }> {
   let parsed: unknown;
   try {
-    parsed = JSON.parse(fromBase64Url(text));
-  } catch {
-    return { error: "the link's state is not base64url-encoded JSON (was it cut short?)" };
+    parsed = await decodeState(text);
+  } catch (error) {
+    return { error: error instanceof Error ? error.message : String(error) };
   }
   if (!isObject(parsed)) return { error: "the link's state is not a JSON object" };
   const { v, config, gait, turn } = parsed;
