@@ -5,7 +5,7 @@
 //   node tests/browser/actuators-page.mjs <baseUrl> <screenshotPath>
 //
 // It opens <baseUrl>/#/actuators and waits for the default sizing (FORREST
-// walking the seed 003 walk, every joint on its Table 2 joint drive), then
+// walking the Zhu & Thomas 2023 (FORREST) walk, every joint on its Table 2 joint drive), then
 // cuts the network off (every number is computed by the WASM core in a
 // worker). It checks that the verdict table has a row per sized joint with a
 // verdict and a numeric margin, that the FORREST knee fails its speed check

@@ -5,7 +5,7 @@
 //   node tests/browser/gait-page.mjs <baseUrl> <screenshotPath>
 //
 // It opens <baseUrl>/#/gait, cuts the network off (every plan is computed by
-// the WASM core in a worker), clicks the seed-001 preset and runs it, and
+// the WASM core in a worker), clicks the Şanlıtürk & Kocabaş 2024 preset and runs it, and
 // checks that the uPlot canvases, the x–y plane and the diagnostics (a max
 // ZMP error value) are drawn. The preset asks for Newton CoM IK: the joint
 // plot must be drawn (inked canvas, one value-row entry per joint, half as
@@ -64,7 +64,7 @@ async function run() {
   const { context, page, watch, guards } = await launch(baseUrl, { acceptDownloads: true });
   await page.goto(new URL("#/gait", baseUrl).href, { waitUntil: "load", timeout: WAIT_MS });
   await page.waitForSelector("#page-gait:not([hidden])", { state: "attached" });
-  await page.waitForSelector('button[data-preset="seed-001"]');
+  await page.waitForSelector('button[data-preset="sanliturk-kocabas-2024"]');
   await page.waitForSelector('#gait-robot option[value="preset:itu-biped"]', { state: "attached" });
   // The first visit plans the first preset by itself: let that land.
   await waitForPlans(page, 0, "the first visit");
@@ -73,14 +73,14 @@ async function run() {
   await context.setOffline(true);
 
   let before = await plansOf(page);
-  await page.click('button[data-preset="seed-001"]');
+  await page.click('button[data-preset="sanliturk-kocabas-2024"]');
   await page.click("#gait-run");
-  await waitForPlans(page, before, "seed 001");
+  await waitForPlans(page, before, "Şanlıtürk & Kocabaş 2024");
   const steps = await page.inputValue('[data-pointer="/walk/steps"]');
   const robot = await page.inputValue("#gait-robot");
   const comHeight = await page.inputValue('[data-pointer="/com_height_m"]');
   if (steps !== "6" || robot !== "preset:itu-biped" || comHeight !== "450") {
-    await fail(`the seed-001 preset set steps ${steps}, robot ${robot}, CoM height ${comHeight} mm`);
+    await fail(`the Şanlıtürk & Kocabaş 2024 preset set steps ${steps}, robot ${robot}, CoM height ${comHeight} mm`);
   }
   const canvases = await page.$$eval("#gait-time-plots .plot-card:not([hidden]) .uplot canvas", (nodes) =>
     nodes.filter((c) => c.width > 0 && c.height > 0).length,
@@ -105,7 +105,7 @@ async function run() {
 
   // Joint trajectories by CoM IK (the preset asks for Newton).
   const ikMethod = await page.inputValue("#gait-com-ik");
-  if (ikMethod !== "newton") await fail(`the seed-001 preset set CoM IK "${ikMethod}", not newton`);
+  if (ikMethod !== "newton") await fail(`the Şanlıtürk & Kocabaş 2024 preset set CoM IK "${ikMethod}", not newton`);
   const robotJoints = Number(/(\d+) joints/.exec((await page.textContent("#gait-robot-info")) ?? "")?.[1] ?? Number.NaN);
   const joints = Number(await page.getAttribute("#page-gait", "data-joint-series"));
   if (joints !== robotJoints) await fail(`the joint plot draws ${joints} curves, expected ${robotJoints} (one per joint of the ITU Biped)`);
@@ -174,7 +174,7 @@ async function run() {
   before = await plansOf(page);
   await page.selectOption("#gait-com-ik", "ccgd");
   await page.click("#gait-run");
-  await waitForPlans(page, before, "seed 001 with CCGD");
+  await waitForPlans(page, before, "Şanlıtürk & Kocabaş 2024 with CCGD");
   const [ccgdMethod = ""] = await ikRow("ik-method");
   const [ccgdIterations = ""] = await ikRow("ik-iterations");
   const [ccgdResidual = ""] = await ikRow("ik-residual");

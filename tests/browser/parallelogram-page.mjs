@@ -162,7 +162,7 @@ async function run() {
   const minMarginText = await text(page, "#pg-min-margin");
   if (!(minMargin > 0) || !(numberOf(minMarginText) > 0) || !minMarginText.endsWith("mm")) await fail(`the min margin reads ${minMarginText} (${minMargin} m)`);
   const compare = await text(page, "#pg-compare");
-  if (!compare.includes("585 N·mm") || !compare.includes("12 N") || !compare.includes("seed 000 §7, SolidWorks Motion")) await fail(`the paper comparison reads "${compare}"`);
+  if (!compare.includes("585 N·mm") || !compare.includes("12 N") || !compare.includes("Virgala et al. 2022 §7, SolidWorks Motion")) await fail(`the paper comparison reads "${compare}"`);
   const ankle = Number(await attr(page, "#pg-peak-ankle", "data-peak"));
   if (!(ankle > 0 && Number.isFinite(ankle))) await fail(`the peak ankle torque is ${ankle}`);
   const sizing = await page.$$eval("#pg-sizing-table tbody tr.pg-sizing-row", (rows) => rows.map((r) => ({ joint: r.dataset.joint, verdict: r.dataset.verdict, checks: r.querySelectorAll("td[data-check]").length, tightest: r.querySelector(".pg-tightest")?.textContent?.trim() ?? "" })));

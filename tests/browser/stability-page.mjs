@@ -6,7 +6,7 @@
 //
 // It opens <baseUrl>/#/stability, lets the first check land, cuts the network
 // off (every number is computed by the WASM core in a worker), picks the
-// seed-003 preset for the plan check and checks that the top view draws the
+// Zhu & Thomas 2023 (FORREST) preset for the plan check and checks that the top view draws the
 // implied-ZMP, capture-point and multibody-ZMP traces with a worst-instant
 // marker each, that the verdict shows numbers (worst margins, the
 // multibody-vs-plan distance), and that moving the scrubber moves the
@@ -78,10 +78,10 @@ async function run() {
 
   // The plan check on a paper's preset.
   let before = Number(await attr(page, "#stab-plan", "data-checks"));
-  await page.selectOption("#stab-plan-source", "seed-003");
-  if ((await page.inputValue("#stab-plan-generator")) !== "extended_capture_point") await fail("the seed-003 preset did not select the extended capture point");
+  await page.selectOption("#stab-plan-source", "zhu-thomas-2023");
+  if ((await page.inputValue("#stab-plan-generator")) !== "extended_capture_point") await fail("the Zhu & Thomas 2023 (FORREST) preset did not select the extended capture point");
   await page.click("#stab-plan-run");
-  await waitForCheck(page, before, "the seed-003 plan check");
+  await waitForCheck(page, before, "the Zhu & Thomas 2023 (FORREST) plan check");
   await waitFor(page, () => document.querySelector("#stab-top")?.dataset.traces === "3", null, "the multibody trace");
   const traces = await page.$$eval("#stab-top .margin-trace", (groups) => groups.map((g) => ({ trace: g.dataset.trace, paths: g.querySelectorAll("path").length })));
   if (traces.length !== 3 || traces.some((t) => t.paths < 1)) await fail(`the top view draws traces ${JSON.stringify(traces)}`);

@@ -60,7 +60,7 @@ export interface Operations {
   /**
    * `POST /v1/gait/plan`: the response, with its per-sample arrays (the
    * trajectory's, and the CoM IK joints' when `com_ik` is given) as
-   * transferred columns and its JSON text (see `gait-columns.ts`).
+   * transferred columns and its JSON text (see `gait/columns.ts`).
    */
   gait_plan: { arg: GaitPlanRequest; body: PlannedGait };
   /** `POST /v1/gait/plan` with `Accept: text/csv`: the CSV text. */
@@ -83,15 +83,15 @@ export interface Operations {
   size_actuators: { arg: SizingRequest; body: SizingResponse };
   /** `POST /v1/drives/evaluate`: a drive (ratio, lever arm, limits at the joint) along its range. */
   evaluate_drive: { arg: DriveEvaluateRequest; body: DriveEvaluateResponse };
-  /** `GET /v1/parallelogram/preset`: seed 000's parallelogram biped as the core models it, and the names of its points. */
+  /** `GET /v1/parallelogram/preset`: Virgala et al. 2022's parallelogram biped as the core models it, and the names of its points. */
   parallelogram_preset: { arg: null; body: ParallelogramPreset };
   /** `POST /v1/parallelogram/configuration`: α, β, v_L, v_P that put the CoG's vertical projection on x_T (two-pass or exact). */
   parallelogram_configuration: { arg: ParallelogramConfigurationRequest; body: ParallelogramConfigurationResponse };
   /** `POST /v1/parallelogram/forward`: every point of given coordinates, flat or on a slope. */
   parallelogram_forward: { arg: ParallelogramForwardRequest; body: ParallelogramForwardResponse };
-  /** `POST /v1/parallelogram/gait`: seed 000's static gait (Fig. 10), its margins, loads and actuator sizing. */
+  /** `POST /v1/parallelogram/gait`: Virgala et al. 2022's static gait (Fig. 10), its margins, loads and actuator sizing. */
   parallelogram_gait: { arg: ParallelogramGaitRequest; body: ParallelogramGaitResponse };
-  /** `POST /v1/parallelogram/turn`: a turn on the rotating foot pad (seed 000 §7.1): the pad servo's angle and torque, grip, sizing. */
+  /** `POST /v1/parallelogram/turn`: a turn on the rotating foot pad (Virgala et al. 2022 §7.1): the pad servo's angle and torque, grip, sizing. */
   parallelogram_turn: { arg: ParallelogramTurnRequest; body: ParallelogramTurnResponse };
 }
 

@@ -5,7 +5,7 @@
 // returns JSON text exactly like the HTTP API; on failure it throws a string
 // holding an RFC 9457 problem, which is passed on as is. Bodies are parsed
 // here, off the UI thread; a gait plan's per-sample arrays are sent as
-// transferred columns (`gait-columns.ts`), the CoM IK joints' too, and the
+// transferred columns (`gait/columns.ts`), the CoM IK joints' too, and the
 // CSV export as plain text. The F/T CSV operation takes two strings: the CSV
 // text and its query parameters as a JSON object.
 import init, * as core from "./pkg/gaitlab_wasm.js";

@@ -105,7 +105,7 @@ export class CustomForm {
     this.relabel();
   }
 
-  /** A servo with the given limits (the seed 003 knee motor button). */
+  /** A servo with the given limits (the button for the FORREST knee motor of Zhu & Thomas 2023). */
   writeServo(name: string, stallNm: number, noLoadRadps: number): void {
     this.write(undefined);
     this.name.value = name;

@@ -1,7 +1,7 @@
 // Number inputs of the Actuators page whose display unit follows the page's
 // torque and speed toggles (N·m ↔ kg·cm, rad/s ↔ rpm): the value is kept in
 // the wire's SI unit and re-shown when the unit changes, so toggling back
-// and forth never drifts. The conversions are `format.ts`'s.
+// and forth never drifts. The conversions are `shared/format.ts`'s.
 import { html } from "../shared/dom";
 import type { FieldError } from "../shared/schema";
 import { type EffortUnits, effortScale } from "../shared/format";

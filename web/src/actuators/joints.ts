@@ -1,15 +1,15 @@
 // The Actuators page's joint groups: what each row of the table asks the
 // core to size. A group is one joint (or an ankle's pitch and roll behind a
-// parallel ankle) with its drive — direct, gear, seed 003's ball-screw knee
+// parallel ankle) with its drive — direct, gear, Zhu & Thomas 2023's ball-screw knee
 // or parallel ankle, a linear actuator on a link — and its actuator: a
 // catalogue entry that fits the drive (`fitsDrive`), none (a recommendation
-// only), or a custom one typed in (`actuators-custom.ts`: a servo's
+// only), or a custom one typed in (`actuators/custom.ts`: a servo's
 // torque–speed line or a joint drive's two limits). Each input carries the JSON pointer of the request
 // field it fills, relative to its group, so a problem's pointer
 // (`/joints/3/actuator/ratings/0/stall_torque_nm`) finds it.
 import { shortName } from "./catalogue";
 import { CustomForm } from "./custom";
-import { type DriveType, SEED_003_KNEE_MOTOR, fitsDrive } from "./state";
+import { type DriveType, FORREST_KNEE_MOTOR, fitsDrive } from "./state";
 import { html } from "../shared/dom";
 import type { EffortUnits } from "../shared/format";
 import { numberField, readNumber } from "../shared/fields";
@@ -24,8 +24,8 @@ export const CUSTOM = "custom";
 const DRIVE_LABEL: Record<DriveType, string> = {
   direct: "direct",
   gear: "gear / harmonic drive",
-  ball_screw_knee: "ball-screw knee (seed 003)",
-  parallel_ankle: "parallel ankle (seed 003)",
+  ball_screw_knee: "ball-screw knee (Zhu & Thomas 2023, FORREST)",
+  parallel_ankle: "parallel ankle (Zhu & Thomas 2023, FORREST)",
   linear_link: "linear actuator on a link",
 };
 
@@ -91,9 +91,9 @@ function driveFields(type: DriveType, joint: JointType | undefined): { label: st
 
 const DRIVE_NOTE: Partial<Record<DriveType, string>> = {
   ball_screw_knee:
-    "Seed 003's ball-screw knee with FORREST's geometry (eqs 1–9: pivots, 4 mm lead, series spring, η = 0.9): the actuator is the screw's motor, so pick a servo or a custom motor.",
+    "Zhu & Thomas 2023's ball-screw knee with FORREST's geometry (eqs 1–9: pivots, 4 mm lead, series spring, η = 0.9): the actuator is the screw's motor, so pick a servo or a custom motor.",
   parallel_ankle:
-    "Seed 003's two-slider parallel ankle with FORREST's geometry (eqs 10–17) on the pitch and roll joints together: the actuator is each of the two cable-drum motors (one rating for both).",
+    "Zhu & Thomas 2023's two-slider parallel ankle with FORREST's geometry (eqs 10–17) on the pitch and roll joints together: the actuator is each of the two cable-drum motors (one rating for both).",
   linear_link: "A linear actuator pinned across the joint; the geometry is yours to give (the defaults are a placeholder, not a robot's).",
 };
 
@@ -225,7 +225,7 @@ export class GroupControl {
     this.showCustom();
   }
 
-  /** Sets a custom servo (the seed 003 knee motor). */
+  /** Sets a custom servo (the FORREST knee motor of Zhu & Thomas 2023). */
   useServo(name: string, stallNm: number, noLoadRadps: number): void {
     this.custom.writeServo(name, stallNm, noLoadRadps);
     this.actuatorSelect.value = CUSTOM;
@@ -275,10 +275,10 @@ export class GroupControl {
     if (note !== undefined) parts.push(html("p", { className: "muted small", text: note }));
     if (this.driveInputs.length > 0) parts.push(html("div", { className: "field-grid act-drive-grid" }, ...this.driveInputs.map((d) => d.input.closest("label") ?? d.input)));
     if (type === "ball_screw_knee") {
-      const button = html("button", { text: `Use the seed 003 knee motor (${SEED_003_KNEE_MOTOR.effort} N·m, ${SEED_003_KNEE_MOTOR.speed} rad/s)`, title: "The motor Table 2's 195 N·m and 1.65 rad/s at the knee imply through the ball screw at its lever-arm peak, as a custom servo." });
+      const button = html("button", { text: `Use the FORREST knee motor of Zhu & Thomas 2023 (${FORREST_KNEE_MOTOR.effort} N·m, ${FORREST_KNEE_MOTOR.speed} rad/s)`, title: "The motor Table 2's 195 N·m and 1.65 rad/s at the knee imply through the ball screw at its lever-arm peak, as a custom servo." });
       button.type = "button";
       button.className = "act-knee-motor";
-      button.addEventListener("click", () => this.useServo("Seed 003 knee motor (implied by Table 2)", SEED_003_KNEE_MOTOR.effort, SEED_003_KNEE_MOTOR.speed));
+      button.addEventListener("click", () => this.useServo("FORREST knee motor (Zhu & Thomas 2023, implied by Table 2)", FORREST_KNEE_MOTOR.effort, FORREST_KNEE_MOTOR.speed));
       parts.push(button);
     }
     this.driveBox.replaceChildren(...parts);

@@ -1,15 +1,15 @@
-// The Actuators page's knee-drive curves: seed 003's ball-screw knee with
+// The Actuators page's knee-drive curves: Zhu & Thomas 2023's ball-screw knee with
 // FORREST's geometry, evaluated by the core (`evaluate_drive`) along the
 // knee angle — the lever arm h (eq 5) with its peak marked, the joint
 // torque the motor's peak torque gives (and the one the series spring's
 // largest force allows), the joint speed the motor's top speed gives, and
-// the stiffness k_s h² (eq 8). The motor's limits default to the seed 003
+// the stiffness k_s h² (eq 8). The motor's limits default to the Zhu & Thomas 2023 (FORREST)
 // knee motor Table 2 implies (1.204 N·m, 267.9 rad/s); the range to the
 // drive's own, between its dead centres. Evaluated when the section is
 // first opened, then on every change; the units follow the page's toggles.
 import { EffortInput } from "./inputs";
 import { LatestRequest, type Run } from "../shared/latest";
-import { SEED_003_KNEE_MOTOR } from "./state";
+import { FORREST_KNEE_MOTOR } from "./state";
 import type { CoreClient } from "../core";
 import { byId } from "../shared/dom";
 import { type ErrorBox, problemOf } from "../shared/errors";
@@ -39,17 +39,17 @@ export class KneeCurves {
     private units: EffortUnits,
   ) {
     const changed = (): void => this.changed();
-    this.effort = new EffortInput({ label: "Motor peak torque", title: "The screw motor's peak torque, carried to the knee through the ball screw (the default: the seed 003 knee motor implied by Table 2)." }, "N·m", "/actuator_limits/effort", units, changed);
-    this.speed = new EffortInput({ label: "Motor top speed", title: "The screw motor's top speed (the default: the seed 003 knee motor implied by Table 2)." }, "rad/s", "/actuator_limits/speed", units, changed);
-    this.effort.write(SEED_003_KNEE_MOTOR.effort);
-    this.speed.write(SEED_003_KNEE_MOTOR.speed);
+    this.effort = new EffortInput({ label: "Motor peak torque", title: "The screw motor's peak torque, carried to the knee through the ball screw (the default: the FORREST knee motor of Zhu & Thomas 2023, implied by Table 2)." }, "N·m", "/actuator_limits/effort", units, changed);
+    this.speed = new EffortInput({ label: "Motor top speed", title: "The screw motor's top speed (the default: the FORREST knee motor of Zhu & Thomas 2023, implied by Table 2)." }, "rad/s", "/actuator_limits/speed", units, changed);
+    this.effort.write(FORREST_KNEE_MOTOR.effort);
+    this.speed.write(FORREST_KNEE_MOTOR.speed);
     this.effort.input.id = "act-knee-effort";
     this.speed.input.id = "act-knee-speed";
     byId("act-knee-fields").replaceChildren(this.effort.field, this.speed.field);
     this.range.dataset.pointer = "/range";
     this.range.addEventListener("change", changed);
     byId("act-knee-info").textContent =
-      `Actuator limits: by default the seed 003 knee motor implied by Table 2 — 195 N·m and 1.65 rad/s at the knee are ${SEED_003_KNEE_MOTOR.effort} N·m and ${SEED_003_KNEE_MOTOR.speed} rad/s at the motor through the screw at its lever-arm peak (2π h / 4 mm). ` +
+      `Actuator limits: by default the FORREST knee motor of Zhu & Thomas 2023, implied by Table 2 — 195 N·m and 1.65 rad/s at the knee are ${FORREST_KNEE_MOTOR.effort} N·m and ${FORREST_KNEE_MOTOR.speed} rad/s at the motor through the screw at its lever-arm peak (2π h / 4 mm). ` +
       "The joint torque includes the screw's efficiency (0.9), so it peaks a little under 195 N·m. Grey: outside FORREST's knee joint range.";
     const host = byId("act-knee-plots");
     const events = {};

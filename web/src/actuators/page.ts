@@ -3,10 +3,10 @@
 // actuator ratings by the core's `size_actuators` — the overall verdict,
 // energy per step and per metre, cost of transport and the samples the feet
 // cannot carry; the table of verdicts with each joint's drive and actuator
-// pickers (`actuators-table.ts`, `actuators-joints.ts`); per joint the
-// torque–speed plane and effort against time (`actuators-plots.ts`); the
-// knee-drive curves (`actuators-knee.ts`) and the catalogue with its sources
-// (`actuators-catalogue.ts`). The unit toggles change the display only: the
+// pickers (`actuators/table.ts`, `actuators/joints.ts`); per joint the
+// torque–speed plane and effort against time (`actuators/plots.ts`); the
+// knee-drive curves (`actuators/knee.ts`) and the catalogue with its sources
+// (`actuators/catalogue.ts`). The unit toggles change the display only: the
 // request, the CSV and the JSON stay SI.
 import { renderCatalogue } from "./catalogue";
 import { Latest, LatestRequest, type Run } from "../shared/latest";

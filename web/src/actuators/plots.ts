@@ -1,5 +1,5 @@
 // The Actuators page's per-joint cards: for every joint group sized, its
-// torque–speed plane (`actuators-plane.ts`: the envelope, the envelope over
+// torque–speed plane (`actuators/plane.ts`: the envelope, the envelope over
 // the safety factor, the gait's operating points, the worst sample) and its
 // actuator effort against time (uPlot, the Stability page's `SeriesPlot`)
 // with ± the RMS effort and ± the peak (and continuous) rating divided by

@@ -22,7 +22,7 @@ export interface SizingPreset {
   actuatorOf: (joint: string) => string | null;
 }
 
-/** Seed 003 Table 2's joint drives, by the FORREST preset's joint names (`l_hip_yaw` → hip 1, …). */
+/** The joint drives of Table 2 in Zhu & Thomas 2023 (FORREST), by the FORREST preset's joint names (`l_hip_yaw` → hip 1, …). */
 const TABLE_2: readonly [RegExp, string][] = [
   [/hip_yaw$/, "forrest_hip_1"],
   [/hip_roll$/, "forrest_hip_2"],
@@ -35,9 +35,9 @@ const TABLE_2: readonly [RegExp, string][] = [
 export const SIZING_PRESETS: readonly SizingPreset[] = [
   {
     id: "forrest-table2",
-    label: "FORREST, seed 003 walk, Table 2 drives",
+    label: "FORREST, Zhu & Thomas 2023 walk, Table 2 drives",
     title:
-      "Zhu & Thomas (seed 003): the FORREST preset walking 4 steps of 0.2 m, 0.24 m between the feet, 0.8 s single + 0.2 s double support, " +
+      "Zhu & Thomas 2023 (FORREST): the FORREST preset walking 4 steps of 0.2 m, 0.24 m between the feet, 0.8 s single + 0.2 s double support, " +
       "CoM at 0.7 m, the extended capture-point generator (the other settings are the core's defaults). Every joint gets its Table 2 joint drive, " +
       "rated at the joint (max torque and max speed, published separately), direct: hip 1 = hip yaw, hip 2 = hip roll, hip 3 = hip pitch, knee, " +
       "ankle 1 = ankle pitch, ankle 2 = ankle roll. Safety factor 1.5.",
@@ -53,7 +53,7 @@ export const SIZING_PRESETS: readonly SizingPreset[] = [
     id: "hobby-servo",
     label: "Hobby servo biped: ITU Biped, HS-645MG everywhere",
     title:
-      "The ITU Biped preset (seed 001) walking the seed 001 preset's 6 steps of 0.3 m (0.065 m between the feet, CoG at 0.45 m, 0.075 m step height, " +
+      "The ITU Biped preset (Şanlıtürk & Kocabaş 2024) walking the Gait page's Şanlıtürk & Kocabaş 2024 preset's 6 steps of 0.3 m (0.065 m between the feet, CoG at 0.45 m, 0.075 m step height, " +
       "0.8 s + 0.2 s per step, 3D-LIPM) with a Hitec HS-645MG on every joint, directly on the horn: what a student building a servo biped would try first. " +
       "Expect it to fail, with the reason per joint.",
     plan: {
@@ -71,11 +71,11 @@ export const SIZING_PRESETS: readonly SizingPreset[] = [
 export const DEFAULT_SAFETY_FACTOR = 1.5;
 
 /**
- * The seed 003 knee motor implied by Table 2 (195 N·m and 1.65 rad/s at the
+ * The FORREST knee motor of Zhu & Thomas 2023, implied by Table 2 (195 N·m and 1.65 rad/s at the
  * knee, through the ball screw at its lever-arm peak): the knee-curve view's
  * default actuator limits.
  */
-export const SEED_003_KNEE_MOTOR = { effort: 1.204, speed: 267.9 } as const;
+export const FORREST_KNEE_MOTOR = { effort: 1.204, speed: 267.9 } as const;
 
 /** Where the plan came from: a preset's id, the Gait page's plan, or a permalink. */
 export type SourceId = string;

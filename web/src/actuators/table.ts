@@ -1,5 +1,5 @@
 // The Actuators page's table: one row per joint group with its drive and
-// actuator pickers (`actuators-joints.ts`), the group's verdict, and per
+// actuator pickers (`actuators/joints.ts`), the group's verdict, and per
 // actuator (two for a parallel ankle) the smallest margin, every check's
 // margin with its verdict colour and worst time (its reason on hover), the
 // peak and RMS effort, the peak speed, power and energy; the lightest

@@ -3,7 +3,7 @@
 // at one sample of the plan: the CoM, the soles, the legs, the support
 // polygon, and the ZMP and capture-point markers. The legs come from a
 // `LegSource`: the robot's links by forward kinematics when the plan has
-// CoM IK joints (`gait-fk.ts`), else straight lines from the CoM to the soles.
+// CoM IK joints (`gait/fk.ts`), else straight lines from the CoM to the soles.
 import { fixed } from "../shared/format";
 import type { PlanRole } from "./form";
 import { phaseAt, type Quantity, QUANTITIES, type ShownPlan, SIDE_COLOR, type Soles, soleAt } from "./plan";

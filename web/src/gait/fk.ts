@@ -17,7 +17,7 @@ import type { ShownPlan } from "./plan";
 import type { ForwardKinematicsRequest, ForwardKinematicsResponse } from "../shared/schema";
 import { linkSides } from "../robot/views";
 
-/** Frames kept: a whole seed-001 walk (1,561 samples) and then some. */
+/** Frames kept: a whole Şanlıtürk & Kocabaş 2024 walk (1,561 samples) and then some. */
 const CACHE_FRAMES = 2048;
 /** Bones shorter than this are not drawn (coincident joint frames, m). */
 const MIN_BONE_M = 1e-6;

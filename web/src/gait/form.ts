@@ -69,8 +69,8 @@ const COM_IK_METHODS: readonly {
   },
   {
     method: "ccgd",
-    label: "CCGD (seed 001, a = ε = 1 mm)",
-    description: "Seed 001's CoM-constrained gradient descent: pelvis steps of a until the CoM is within ε of its target (a = ε = 1 mm by default), the legs by analytic IK.",
+    label: "CCGD (Şanlıtürk & Kocabaş 2024, a = ε = 1 mm)",
+    description: "Şanlıtürk & Kocabaş 2024's CoM-constrained gradient descent: pelvis steps of a until the CoM is within ε of its target (a = ε = 1 mm by default), the legs by analytic IK.",
     settings: [
       { key: "tolerance_m", label: "Tolerance ε", unit: "mm", step: 0.1, placeholder: "1", title: "Stop when |achieved CoM − target| is below ε; default 1 mm." },
       { key: "step_m", label: "Pelvis step a", unit: "mm", step: 0.1, placeholder: "1", title: "CCGD's pelvis step a; default 1 mm." },
@@ -271,7 +271,7 @@ export class GaitForm {
     this.firstSwing.dataset.pointer = FIRST_SWING;
     this.firstSwing.addEventListener("change", () => this.onChange());
     byId("gait-walk-fields").append(
-      html("label", { className: "field", title: "The foot that swings first (seed 001 starts with the right leg)." }, html("span", { text: "First swing" }), this.firstSwing),
+      html("label", { className: "field", title: "The foot that swings first (Şanlıtürk & Kocabaş 2024 starts with the right leg)." }, html("span", { text: "First swing" }), this.firstSwing),
     );
     this.build("gait-body-fields", BODY_FIELDS);
     this.generator = new GeneratorControl("main", byId("gait-generator"), byId("gait-generator-settings"), byId("gait-generator-info"), onChange);

@@ -45,7 +45,7 @@ export const GENERATORS: { [T in GeneratorType]: GeneratorSpec<T> } = {
     short: "LIPM",
     label: "LIPM (closed form)",
     description:
-      "3D linear inverted pendulum (seed 001, eqs 12–14), solved in closed form per phase as one boundary-value problem, at rest at both ends.",
+      "3D linear inverted pendulum (Şanlıtürk & Kocabaş 2024, eqs 12–14), solved in closed form per phase as one boundary-value problem, at rest at both ends.",
     settings: [],
   },
   preview_control: {
@@ -70,7 +70,7 @@ export const GENERATORS: { [T in GeneratorType]: GeneratorSpec<T> } = {
     type: "extended_capture_point",
     short: "extended CP",
     label: "Extended capture point",
-    description: "Seed 003 (Zhu & Thomas 2023, eqs 37–48): a three-phase ZMP per step (ramp P0→P1, hold P1, ramp P1→P2), optionally lowering the CoM at the start.",
+    description: "Zhu & Thomas 2023 (FORREST), eqs 37–48: a three-phase ZMP per step (ramp P0→P1, hold P1, ramp P1→P2), optionally lowering the CoM at the start.",
     settings: [
       {
         key: "ramp_in_s",
@@ -86,7 +86,7 @@ export const GENERATORS: { [T in GeneratorType]: GeneratorSpec<T> } = {
         unit: "mm",
         step: 5,
         placeholder: "= CoM height",
-        title: "The CoM moves from this height to the walking CoM height during the initial double support (seed 003 lowers its CoM this way). Empty: no change.",
+        title: "The CoM moves from this height to the walking CoM height during the initial double support (Zhu & Thomas 2023 lower FORREST's CoM this way). Empty: no change.",
       },
     ],
   },

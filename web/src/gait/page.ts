@@ -4,7 +4,7 @@
 // plane, a walking figure, diagnostics, downloads and a permalink. With
 // `com_ik` in the request both plans carry joint trajectories: they are
 // plotted against time, and the figure draws the main plan's robot by
-// forward kinematics at every frame (`gait-fk.ts`).
+// forward kinematics at every frame (`gait/fk.ts`).
 import type { CoreClient } from "../core";
 import { clamp } from "../shared/fields";
 import { LatestRequest, type Run } from "../shared/latest";

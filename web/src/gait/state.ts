@@ -35,10 +35,10 @@ export interface GaitPreset {
 
 export const PRESETS: readonly GaitPreset[] = [
   {
-    id: "seed-001",
-    label: "Seed 001 (ITU Biped)",
+    id: "sanliturk-kocabas-2024",
+    label: "Şanlıtürk & Kocabaş 2024 (ITU Biped)",
     title:
-      "Şanlıtürk & Kocabaş (seed 001), section 2.3 (Figure 3) and Table 3: 6 steps of 0.3 m, 0.065 m between the feet, CoG height 0.45 m, " +
+      "Şanlıtürk & Kocabaş 2024, section 2.3 (Figure 3) and Table 3: 6 steps of 0.3 m, 0.065 m between the feet, CoG height 0.45 m, " +
       "step height 0.075 m, first step with the right leg, 3D-LIPM. The paper gives no step timing: " +
       "0.8 s single + 0.2 s double support are gaitlab's choice. Joint trajectories: Newton CoM IK (gaitlab's choice; the paper's CCGD is in the selector).",
     request: {
@@ -59,10 +59,10 @@ export const PRESETS: readonly GaitPreset[] = [
     },
   },
   {
-    id: "seed-003",
-    label: "Seed 003 (FORREST)",
+    id: "zhu-thomas-2023",
+    label: "Zhu & Thomas 2023 (FORREST)",
     title:
-      "Zhu & Thomas (seed 003), sections 5 and 6.3: steps of 20 cm, 1 s per step (here 0.8 s single + 0.2 s double support), " +
+      "Zhu & Thomas 2023 (FORREST), sections 5 and 6.3: steps of 20 cm, 1 s per step (here 0.8 s single + 0.2 s double support), " +
       "two steps from 1 s to 3 s, the extended capture-point generator, and the CoM lowered from its initial height to a constant one. " +
       "The heights (0.77 m → 0.70 m), the step width (0.24 m) and the step height (0.05 m) are gaitlab's readings of the figures " +
       "and the model, not numbers printed in the text. Joint trajectories: Newton CoM IK (gaitlab's choice).",

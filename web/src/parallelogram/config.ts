@@ -1,4 +1,4 @@
-// The Parallelogram page's configuration explorer (seed 000 §6.2, Figs
+// The Parallelogram page's configuration explorer (Virgala et al. 2022 §6.2, Figs
 // 7–9): sliders for the right foot (x_P, y_P), the base height v_Z, the CoG
 // target x_T and the slope φ, the method (two-pass, the paper's, or
 // exact) and the support foot. Every input calls `parallelogram_configuration`

@@ -2,7 +2,7 @@
 // frame (x horizontal, z up, forward to the right), the slope as a tilted
 // ground line. Points come in the ground frame (x along the slope, z its
 // normal; the core's `joints_m`/`parts_m`) and are turned by the slope here,
-// which is what the core's gravity frame is (seed 000 eqs 20–38); the
+// which is what the core's gravity frame is (Virgala et al. 2022 eqs 20–38); the
 // total CoG comes in the gravity frame as the core gives it.
 //
 // The feet are rectangles of the sole length with a post up to the ankle

@@ -1,4 +1,4 @@
-// The Parallelogram page's static gait (seed 000 §7, Figs 10–16 and 19):
+// The Parallelogram page's static gait (Virgala et al. 2022 §7, Figs 10–16 and 19):
 // the inputs of `parallelogram_gait` (step length and height, base height,
 // slope with the paper's 0°/+8°/−8° buttons, steps, the six phase
 // durations, dt, method, friction, actuators), the run in the worker, a
@@ -29,7 +29,7 @@ const FIELDS: readonly FieldSpec[] = [
   { pointer: "/slope_rad", label: "Slope φ", unit: "deg", step: 0.5, placeholder: "0", title: "The slope in the walking direction, > 0 uphill; default 0°." },
   { pointer: "/steps", label: "Steps", unit: "count", step: 1, placeholder: "2", title: "Number of steps, 1–100; default 2." },
   { pointer: "/dt_s", label: "Sample period dt", unit: "ms", step: 5, placeholder: "20", title: "Sample period; default 20 ms (at most 100,000 samples)." },
-  { pointer: "/friction_coefficient", label: "Friction μ", unit: "plain", step: 0.05, placeholder: "0.8", title: "μ to check the friction the feet need against; default 0.8 (seed 000 §7.2: rubber on dry concrete)." },
+  { pointer: "/friction_coefficient", label: "Friction μ", unit: "plain", step: 0.05, placeholder: "0.8", title: "μ to check the friction the feet need against; default 0.8 (Virgala et al. 2022 §7.2: rubber on dry concrete)." },
   { pointer: "/actuators/safety_factor", label: "Safety factor S", unit: "plain", step: 0.1, placeholder: "1.5", title: "Multiplies every demand (≥ 1); default 1.5." },
   { pointer: "/actuators/supply_v", label: "Supply [V]", unit: "plain", step: 0.1, placeholder: "6", title: "The supply voltage the ratings are taken at; default 6 V (the paper's)." },
 ];

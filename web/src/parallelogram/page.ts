@@ -1,12 +1,12 @@
 // The Parallelogram page (`#/parallelogram`, `#/parallelogram?s=<permalink
-// state>`): seed 000's planar biped, a parallelogram leg per side on an
+// state>`): Virgala et al. 2022's planar biped, a parallelogram leg per side on an
 // ankle servo and a vertical linear actuator, its base kept level. Three
 // sections, each its own module: the configuration explorer
-// (`parallelogram-config.ts`: α, β, v_L, v_P for a foot, a base height, a
+// (`parallelogram/config.ts`: α, β, v_L, v_P for a foot, a base height, a
 // CoG target and a slope, by the paper's two passes or exactly), the static
-// gait (`parallelogram-gait.ts`: Fig. 10's six phases, animated, with its
+// gait (`parallelogram/gait.ts`: Fig. 10's six phases, animated, with its
 // margins, loads and actuator sizing) and the turn on the rotating pad
-// (`parallelogram-turn.ts`). Here: the preset and the catalogue, the
+// (`parallelogram/turn.ts`). Here: the preset and the catalogue, the
 // exports (gait CSV, JSON of each response) and the permalink of every
 // input. Every number comes from the WASM core.
 import type { CoreClient } from "../core";

@@ -29,10 +29,10 @@ export const PHASE_LEGEND: Readonly<Record<number, string>> = {
 };
 
 /** Where the paper's comparison numbers come from. */
-export const PAPER_SOURCE = "seed 000 §7, SolidWorks Motion";
+export const PAPER_SOURCE = "Virgala et al. 2022 §7, SolidWorks Motion";
 
 /**
- * Seed 000's own results (§7 and §7.1), SI: the largest ankle-servo torque
+ * Virgala et al. 2022's own results (§7 and §7.1), SI: the largest ankle-servo torque
  * of its SolidWorks Motion step (585 N·mm at 9.95 s) against the HS-645MG's
  * 9.6 kg·cm at 6 V (942 N·mm); the largest linear-actuator force (12 N)
  * against the Firgelli L12's 24.5 N; the largest pad-servo torque of its 30°

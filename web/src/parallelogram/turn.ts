@@ -1,4 +1,4 @@
-// The Parallelogram page's turn on the rotating foot pad (seed 000 §7.1,
+// The Parallelogram page's turn on the rotating foot pad (Virgala et al. 2022 §7.1,
 // Figs 17–18): the inputs of `parallelogram_turn` (angle, duration, a
 // quintic or trapezoidal profile, track, pad radius, μ, a yaw inertia from
 // CAD if known, the pad servo), the run in the worker, the pad angle and the
@@ -26,7 +26,7 @@ const FIELDS: readonly FieldSpec[] = [
   { pointer: "/track_m", label: "Track", unit: "mm", step: 5, placeholder: "60", title: "The lateral distance between the sole centres; default 60 mm (ours: the paper gives none)." },
   { pointer: "/sole_width_m", label: "Sole width", unit: "mm", step: 5, placeholder: "80", title: "Each sole's width, for the feet's own yaw inertia; default 80 mm." },
   { pointer: "/pad_radius_m", label: "Pad radius", unit: "mm", step: 1, placeholder: "20", title: "The rotating pad's radius, for its grip; default 20 mm." },
-  { pointer: "/friction_coefficient", label: "Friction μ", unit: "plain", step: 0.05, placeholder: "0.8", title: "μ between pad and ground; default 0.8 (seed 000 §7.2)." },
+  { pointer: "/friction_coefficient", label: "Friction μ", unit: "plain", step: 0.05, placeholder: "0.8", title: "μ between pad and ground; default 0.8 (Virgala et al. 2022 §7.2)." },
   { pointer: "/base_height_m", label: "Base height", unit: "mm", step: 1, placeholder: "90", title: "The base above the stance sole's plane; default 90 mm." },
   { pointer: "/lift_m", label: "Other foot's lift", unit: "mm", step: 1, placeholder: "20", title: "How far the other foot is lifted while the robot turns; default 20 mm." },
   { pointer: "/slope_rad", label: "Slope φ", unit: "deg", step: 0.5, placeholder: "0", title: "The slope, > 0 uphill; default 0°." },

@@ -42,7 +42,7 @@ const SETUP: readonly FieldSpec[] = [
   { key: "right_y_m", label: "Right sole y", unit: "mm", step: 5, value: "-100", placeholder: "0", title: "Right sole origin in the world." },
   { key: "left_yaw_rad", label: "Left sole yaw", unit: "deg", step: 1, value: "0", placeholder: "0", title: "Left sole heading about z." },
   { key: "right_yaw_rad", label: "Right sole yaw", unit: "deg", step: 1, value: "0", placeholder: "0", title: "Right sole heading about z." },
-  { key: "mu", label: "Friction μ", unit: "plain", step: 0.05, value: "0.8", placeholder: "none", title: "Friction coefficient for the friction-cone check; empty: no check. Seed 000 uses 0.8 (rubber on dry concrete)." },
+  { key: "mu", label: "Friction μ", unit: "plain", step: 0.05, value: "0.8", placeholder: "none", title: "Friction coefficient for the friction-cone check; empty: no check. Virgala et al. 2022 uses 0.8 (rubber on dry concrete)." },
   { key: "dt_s", label: "Sample period", unit: "ms", step: 1, value: "", placeholder: "5", title: "Only for a CSV without a t_s column." },
 ];
 

@@ -1,8 +1,8 @@
 // The Stability page: four sections on one numerical core, each its own
 // module — the plan check (ZMP, capture point and multibody ZMP against the
-// support polygons, `stability-plan.ts`), F/T sensors (CoPs and ZMP from a
-// CSV, `stability-ft.ts`), the static slope check (`stability-static.ts`)
-// and the push test on the checked plan (`stability-push.ts`). Each shows
+// support polygons, `stability/plan.ts`), F/T sensors (CoPs and ZMP from a
+// CSV, `stability/ft.ts`), the static slope check (`stability/static.ts`)
+// and the push test on the checked plan (`stability/push.ts`). Each shows
 // its problems in the shared error box under its own source.
 import type { CoreClient } from "../core";
 import { byId } from "../shared/dom";

@@ -1,7 +1,7 @@
 // The plan check's top view (x–y, one scale on both axes, x forward to the
 // right like the Gait page's plane): the footprints, every phase's support
 // polygon, and the implied-ZMP, capture-point and multibody-ZMP traces
-// coloured by their margin (`stability-scale.ts`). Each trace's worst
+// coloured by their margin (`stability/scale.ts`). Each trace's worst
 // instant is marked, its nearest edge drawn thick with the shortest segment
 // to it; the current instant (scrubber or hover) shows that sample's
 // polygon, each trace's point and its nearest edge. Hovering the view picks

@@ -1,6 +1,6 @@
 // The Stability page's push test, on the plan checked above: an impulse
 // (N·s) in a direction at an instant (typed, or the plan check's cursor),
-// simulated by `push_test` in the core with seed 003's capture-point control
+// simulated by `push_test` in the core with Zhu & Thomas 2023's capture-point control
 // and the ZMP clipped to the support polygon; optionally the largest push
 // it survives (`find_limit`, bisection in the core). Shown: the outcome and
 // its numbers, a top view of the planned and pushed CoM and capture point
@@ -31,7 +31,7 @@ const FIELDS: readonly PushField[] = [
   { id: "push-impulse", pointer: "/push/impulse_ns", label: "Impulse", unit: "ns", step: 0.1, value: "1", title: "The push's impulse (≥ 0): the CoM velocity jumps by impulse / mass." },
   { id: "push-direction", pointer: "/push/direction_rad", label: "Direction", unit: "deg", step: 15, value: "90", placeholder: "0", title: "In the ground plane, from world +x: 0° pushes forward, 90° to the left." },
   { id: "push-time", pointer: "/push/t_s", label: "Time", unit: "s", step: 0.05, value: "2.4", title: "When, rounded to a sample of the plan." },
-  { id: "push-gain", pointer: "/gain_per_s", label: "Gain k", unit: "per_s", step: 0.5, value: "", placeholder: "3ω", title: "Capture-point feedback gain k of seed 003 eq 49; default 3ω." },
+  { id: "push-gain", pointer: "/gain_per_s", label: "Gain k", unit: "per_s", step: 0.5, value: "", placeholder: "3ω", title: "Capture-point feedback gain k of Zhu & Thomas 2023 (FORREST) eq 49; default 3ω." },
   { id: "push-mass", pointer: "/mass_kg", label: "Mass", unit: "kg", step: 0.5, value: "", placeholder: "the robot's", title: "Mass the impulse acts on; default the robot's total mass." },
 ];
 
