@@ -235,6 +235,7 @@ export class GaitPage {
       return;
     }
     const input = read.input;
+    this.param = null; // A link opened while this one is encoded is restored, even the last one.
     this.param = await encodeInput(input);
     this.status(input.compare === null ? "Planning…" : "Planning both generators…", "busy");
     const requests: [PlanRole, GaitPlanRequest][] = [["main", input.request]];

@@ -146,6 +146,8 @@ export class ParallelogramPage {
   /** Keeps the address bar (and the permalink box) on the inputs last run. */
   private async syncUrl(): Promise<void> {
     const current = this.linking.next();
+    // No link while the inputs' one is encoded: a link opened meanwhile (even the last one) is restored.
+    this.param = null;
     const param = await encodeParallelogram(this.input());
     if (!current()) return; // A newer link is on its way.
     this.param = param;
