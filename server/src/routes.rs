@@ -1,9 +1,12 @@
-//! The API routes: each extracts, calls one `core::api` function, responds.
+//! The API routes: each extracts its input and runs its operation from
+//! `core::api::OPERATIONS` (in the operation's solve lane), which answers.
+//! The handlers exist for their OpenAPI annotations (request and response
+//! types); `tests/tests/operations.rs` holds them and the table together.
 
-use crate::extract::JsonBody;
-use crate::extract::RawBody;
-use crate::solver::{Lane, Solver};
+use crate::extract::{JsonBody, RawBody};
+use crate::solver::Solver;
 use crate::{problem_response, reply_response};
+use axum::body::Bytes;
 use axum::extract::rejection::PathRejection;
 use axum::extract::{Path, RawQuery, State};
 use axum::http::{HeaderMap, header};
@@ -14,7 +17,7 @@ use utoipa_axum::{router::OpenApiRouter, routes};
 /// All API routes with their OpenAPI operations.
 pub fn router(solver: Solver) -> OpenApiRouter {
     OpenApiRouter::new()
-        .routes(routes!(healthz))
+        .routes(routes!(health))
         .routes(routes!(list_robots))
         .routes(routes!(get_robot))
         .routes(routes!(import_urdf))
@@ -24,8 +27,8 @@ pub fn router(solver: Solver) -> OpenApiRouter {
         .routes(routes!(zmp_check))
         .routes(routes!(multibody_zmp))
         .routes(routes!(ft_zmp))
-        .routes(routes!(static_stability))
-        .routes(routes!(push))
+        .routes(routes!(static_check))
+        .routes(routes!(push_test))
         .routes(routes!(inverse_dynamics))
         .routes(routes!(list_actuators))
         .routes(routes!(size_actuators))
@@ -40,14 +43,14 @@ pub fn router(solver: Solver) -> OpenApiRouter {
 
 /// Liveness and version.
 #[utoipa::path(get, path = "/healthz", tag = "service", responses((status = 200, description = "The service answers", body = Health)))]
-async fn healthz() -> Response {
-    reply_response(api::reply(Ok(api::health())))
+async fn health() -> Response {
+    inline("health", "")
 }
 
 /// The built-in robots, with their joints, legs and masses.
 #[utoipa::path(get, path = "/v1/robots", tag = "robots", responses((status = 200, description = "The presets", body = RobotList)))]
 async fn list_robots() -> Response {
-    reply_response(api::reply(Ok(api::list_robots())))
+    inline("list_robots", "")
 }
 
 /// A preset's full model, in the schema every request accepts inline as
@@ -61,7 +64,7 @@ async fn list_robots() -> Response {
 )]
 async fn get_robot(id: Result<Path<String>, PathRejection>) -> Response {
     match id {
-        Ok(Path(id)) => reply_response(api::reply(api::get_robot(&id))),
+        Ok(Path(id)) => inline("get_robot", &id),
         Err(e) => problem_response(api::Problem::new(
             api::ProblemKind::NotFound,
             format!("no such robot: the id in the path cannot be read ({e}); see GET /v1/robots"),
@@ -79,7 +82,7 @@ async fn get_robot(id: Result<Path<String>, PathRejection>) -> Response {
     responses((status = 200, description = "The imported model and what was assumed", body = api::UrdfImportResponse))
 )]
 async fn import_urdf(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::import_urdf)).await
+    solve(&solver, "import_urdf", body, String::new()).await
 }
 
 /// Frames, centre of mass, CoM Jacobian, feet and support polygon of one
@@ -92,7 +95,7 @@ async fn import_urdf(State(solver): State<Solver>, JsonBody(body): JsonBody) -> 
     responses((status = 200, description = "The configuration evaluated", body = api::ForwardKinematicsResponse))
 )]
 async fn forward_kinematics(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::forward_kinematics)).await
+    solve(&solver, "forward_kinematics", body, String::new()).await
 }
 
 /// Joint angles that put the CoM on each target with both soles on their
@@ -105,7 +108,7 @@ async fn forward_kinematics(State(solver): State<Solver>, JsonBody(body): JsonBo
     responses((status = 200, description = "Joint angles per target", body = api::ComIkResponse))
 )]
 async fn com_ik(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::com_ik)).await
+    solve(&solver, "com_ik", body, String::new()).await
 }
 
 /// Is a ZMP, CoP or capture-point series inside its support polygons, and
@@ -119,7 +122,7 @@ async fn com_ik(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Respo
     responses((status = 200, description = "Margins, the worst instant and edge, time outside, verdict", body = api::ZmpCheckResponse))
 )]
 async fn zmp_check(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::zmp_check)).await
+    solve(&solver, "zmp_check", body, String::new()).await
 }
 
 /// The ZMP of the full multibody motion (from the rates of linear and
@@ -133,7 +136,7 @@ async fn zmp_check(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Re
     responses((status = 200, description = "The multibody ZMP per sample and its distance to the plan", body = api::MultibodyZmpResponse))
 )]
 async fn multibody_zmp(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::multibody_zmp)).await
+    solve(&solver, "multibody_zmp", body, String::new()).await
 }
 
 /// Each foot's centre of pressure and the combined ZMP from 6-axis
@@ -157,22 +160,11 @@ async fn ft_zmp(
     RawBody(body): RawBody,
 ) -> Response {
     let content_type = headers.get(header::CONTENT_TYPE).and_then(|v| v.to_str().ok()).unwrap_or("");
+    let query = query.unwrap_or_default();
     if content_type.split(';').next().unwrap_or("").trim().eq_ignore_ascii_case("text/csv") {
-        let query: api::FtCsvQuery = match serde_urlencoded::from_str(query.as_deref().unwrap_or("")) {
-            Ok(q) => q,
-            Err(e) => return problem_response(api::Problem::invalid("", format!("query string: {e}"))),
-        };
-        return solver
-            .run(Lane::Light, move |ctx| match std::str::from_utf8(&body) {
-                Ok(text) => api::json::reply_until(api::ft_zmp_csv(text, &query, ctx), ctx.cancel),
-                Err(_) => api::reply::<()>(Err(api::Problem::new(
-                    api::ProblemKind::MalformedJson,
-                    "the CSV body is not UTF-8 text",
-                ))),
-            })
-            .await;
+        return solve(&solver, "ft_zmp_csv", body, query).await;
     }
-    if query.as_deref().is_some_and(|q| !q.is_empty()) {
+    if !query.is_empty() {
         // The query string sets up a CSV upload only; a JSON body carries its own set-up.
         return problem_response(api::Problem::invalid(
             "",
@@ -180,7 +172,7 @@ async fn ft_zmp(
         ));
     }
     match JsonBody::check(&headers) {
-        Ok(()) => solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::ft_zmp)).await,
+        Ok(()) => solve(&solver, "ft_zmp", body, query).await,
         Err(r) => r,
     }
 }
@@ -195,8 +187,8 @@ async fn ft_zmp(
     request_body(content = api::StaticRequest, content_type = "application/json"),
     responses((status = 200, description = "The static check on the slope", body = api::StaticResponse))
 )]
-async fn static_stability(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::static_check)).await
+async fn static_check(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solve(&solver, "static_check", body, String::new()).await
 }
 
 /// A push during a planned walk, with Zhu & Thomas 2023's capture-point control
@@ -210,8 +202,8 @@ async fn static_stability(State(solver): State<Solver>, JsonBody(body): JsonBody
     request_body(content = api::PushRequest, content_type = "application/json"),
     responses((status = 200, description = "The push test", body = api::PushResponse))
 )]
-async fn push(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::push_test)).await
+async fn push_test(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solve(&solver, "push_test", body, String::new()).await
 }
 
 /// Joint torques along a gait plan's joint trajectory or a given one, by
@@ -226,14 +218,14 @@ async fn push(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Respons
     responses((status = 200, description = "Joint efforts, foot wrenches and CoPs per sample", body = api::InverseDynamicsResponse))
 )]
 async fn inverse_dynamics(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::inverse_dynamics)).await
+    solve(&solver, "inverse_dynamics", body, String::new()).await
 }
 
 /// The actuator catalogue: hobby servos, linear actuators and the FORREST
 /// joint drives, every number with its source.
 #[utoipa::path(get, path = "/v1/actuators", tag = "actuators", responses((status = 200, description = "The catalogue", body = api::ActuatorList)))]
 async fn list_actuators() -> Response {
-    reply_response(api::reply(Ok(api::list_actuators())))
+    inline("list_actuators", "")
 }
 
 /// Sizes actuators along a motion: every joint's torque, speed and power,
@@ -249,7 +241,7 @@ async fn list_actuators() -> Response {
     responses((status = 200, description = "The sizing report", body = api::SizingResponse))
 )]
 async fn size_actuators(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::size_actuators)).await
+    solve(&solver, "size_actuators", body, String::new()).await
 }
 
 /// A drive model over a range of joint angles: its ratio, the joint torque
@@ -264,7 +256,7 @@ async fn size_actuators(State(solver): State<Solver>, JsonBody(body): JsonBody) 
     responses((status = 200, description = "The drive's curves or grid", body = api::DriveEvaluateResponse))
 )]
 async fn evaluate_drive(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::evaluate_drive)).await
+    solve(&solver, "evaluate_drive", body, String::new()).await
 }
 
 /// Virgala et al. 2022's parallelogram biped as the preset: the paper's bought parts
@@ -276,7 +268,7 @@ async fn evaluate_drive(State(solver): State<Solver>, JsonBody(body): JsonBody) 
     responses((status = 200, description = "The preset model, its standing base height and the point names", body = api::parallelogram::ParallelogramPreset))
 )]
 async fn parallelogram_preset() -> Response {
-    reply_response(api::reply(Ok(api::parallelogram::parallelogram_preset())))
+    inline("parallelogram_preset", "")
 }
 
 /// α, β, v_L, v_P that put the CoG's vertical projection on x_T with the
@@ -290,7 +282,7 @@ async fn parallelogram_preset() -> Response {
     responses((status = 200, description = "The configuration, its points, the CoG deviation per pass and the static loads", body = api::parallelogram::ConfigurationResponse))
 )]
 async fn parallelogram_configuration(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_configuration)).await
+    solve(&solver, "parallelogram_configuration", body, String::new()).await
 }
 
 /// Every joint point and part CoG of given α, β, v_L, v_P, in the ground
@@ -303,7 +295,7 @@ async fn parallelogram_configuration(State(solver): State<Solver>, JsonBody(body
     responses((status = 200, description = "The points, the right sole, the base height and the CoG", body = api::parallelogram::ParallelogramForwardResponse))
 )]
 async fn parallelogram_forward(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Light, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_forward)).await
+    solve(&solver, "parallelogram_forward", body, String::new()).await
 }
 
 /// The static gait of Virgala et al. 2022's Fig. 10 (six phases a step, flat or on a
@@ -319,7 +311,7 @@ async fn parallelogram_forward(State(solver): State<Solver>, JsonBody(body): Jso
     responses((status = 200, description = "The gait, its loads and the sizing", body = api::parallelogram::ParallelogramGaitResponse))
 )]
 async fn parallelogram_gait(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_gait)).await
+    solve(&solver, "parallelogram_gait", body, String::new()).await
 }
 
 /// A turn on the rotating foot pad (Virgala et al. 2022 §7.1: 30° in 2 s): the pad
@@ -333,7 +325,7 @@ async fn parallelogram_gait(State(solver): State<Solver>, JsonBody(body): JsonBo
     responses((status = 200, description = "The turn, its torque and the sizing", body = api::parallelogram::ParallelogramTurnResponse))
 )]
 async fn parallelogram_turn(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
-    solver.run(Lane::Heavy, move |ctx| api::call(&body, ctx, api::parallelogram::parallelogram_turn)).await
+    solve(&solver, "parallelogram_turn", body, String::new()).await
 }
 
 /// True when the client asks for CSV (`Accept: text/csv`).
@@ -353,10 +345,26 @@ fn wants_csv(headers: &HeaderMap) -> bool {
         content((api::GaitPlanResponse = "application/json"), (String = "text/csv"))))
 )]
 async fn gait_plan(State(solver): State<Solver>, headers: HeaderMap, JsonBody(body): JsonBody) -> Response {
-    let csv = wants_csv(&headers);
+    let name = if wants_csv(&headers) { "gait_plan_csv" } else { "gait_plan" };
+    solve(&solver, name, body, String::new()).await
+}
+
+/// The table's operation `name` (a bug if it has none: the operation
+/// table's drift test holds the handlers to it).
+fn operation(name: &str) -> &'static api::Operation {
+    api::operation(name).unwrap_or_else(|| unreachable!("no operation {name} in core::api::OPERATIONS"))
+}
+
+/// Runs the POST operation `name` on `body` (and the URL `query`) in its
+/// lane.
+async fn solve(solver: &Solver, name: &str, body: Bytes, query: String) -> Response {
+    let op = operation(name);
     solver
-        .run(Lane::Heavy, move |ctx| {
-            if csv { api::call_csv(&body, ctx, api::gait_plan_csv) } else { api::call(&body, ctx, api::gait_plan) }
-        })
+        .run(op.lane, move |ctx| op.call(&api::Input { body: &body, query: &query, ..api::Input::default() }, ctx))
         .await
+}
+
+/// Answers the GET operation `name` (with its path parameter `param`).
+fn inline(name: &str, param: &str) -> Response {
+    reply_response(operation(name).call(&api::Input { param, ..api::Input::default() }, &api::Ctx::detached()))
 }

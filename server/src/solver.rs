@@ -13,6 +13,7 @@ use crate::budget::{ReplyBudget, SolveBudget};
 use crate::{problem_response, reply_response};
 use axum::http::{HeaderValue, StatusCode, header};
 use axum::response::{IntoResponse, Response};
+pub use gaitlab_core::api::Lane;
 use gaitlab_core::api::{Cancel, Clock, Ctx, Problem, ProblemKind, Reply};
 use std::collections::HashMap;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -40,16 +41,6 @@ pub struct Solver {
     memory: SolveBudget,
     timeout: Duration,
     live: Arc<Live>,
-}
-
-/// Which pool a route's solves use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Lane {
-    /// Solves whose work grows with the request: gait plans, CoM IK,
-    /// dynamics, sizing, push tests, ZMP checks of plans.
-    Heavy,
-    /// Operations cheap by their caps.
-    Light,
 }
 
 /// The tokens of every request waiting for a slot or solving.
@@ -137,7 +128,7 @@ impl Solver {
         let registration = self.live.register();
         let pool = match lane {
             Lane::Heavy => &self.permits,
-            Lane::Light => &self.light,
+            Lane::Light | Lane::Inline => &self.light,
         };
         let Ok(Ok(permit)) = timeout_at(deadline, pool.clone().acquire_owned()).await else {
             return retry_later(Problem::new(

@@ -34,33 +34,46 @@ pub struct Answer {
     pub body: Value,
 }
 
-/// HTTP method and path of an operation.
-pub fn route(call: &Call) -> (&'static str, String) {
-    match call.op.as_str() {
-        "health" => ("GET", "/healthz".into()),
-        "list_robots" => ("GET", "/v1/robots".into()),
-        "get_robot" => ("GET", format!("/v1/robots/{}", call.arg.as_str().unwrap_or_default())),
-        "import_urdf" => ("POST", "/v1/robots/import/urdf".into()),
-        "forward_kinematics" => ("POST", "/v1/kinematics/forward".into()),
-        "gait_plan" => ("POST", "/v1/gait/plan".into()),
-        "com_ik" => ("POST", "/v1/kinematics/com-ik".into()),
-        "zmp_check" => ("POST", "/v1/stability/zmp-check".into()),
-        "multibody_zmp" => ("POST", "/v1/stability/multibody-zmp".into()),
-        "ft_zmp" => ("POST", "/v1/stability/ft-zmp".into()),
-        "static_check" => ("POST", "/v1/stability/static".into()),
-        "push_test" => ("POST", "/v1/stability/push".into()),
-        "ft_zmp_csv" => ("POST", format!("/v1/stability/ft-zmp?{}", query_string(&call.arg["query"]))),
-        "inverse_dynamics" => ("POST", "/v1/dynamics/inverse".into()),
-        "list_actuators" => ("GET", "/v1/actuators".into()),
-        "size_actuators" => ("POST", "/v1/actuators/size".into()),
-        "evaluate_drive" => ("POST", "/v1/drives/evaluate".into()),
-        "parallelogram_preset" => ("GET", "/v1/parallelogram/preset".into()),
-        "parallelogram_configuration" => ("POST", "/v1/parallelogram/configuration".into()),
-        "parallelogram_forward" => ("POST", "/v1/parallelogram/forward".into()),
-        "parallelogram_gait" => ("POST", "/v1/parallelogram/gait".into()),
-        "parallelogram_turn" => ("POST", "/v1/parallelogram/turn".into()),
-        other => panic!("no route for operation {other}; add it to gaitlab_tests::route"),
+/// The operation of `call`, from `core::api::OPERATIONS`.
+pub fn operation(call: &Call) -> &'static api::Operation {
+    api::operation(&call.op).unwrap_or_else(|| panic!("no operation {} in core::api::OPERATIONS", call.op))
+}
+
+/// A call's input as every path takes it (`core::api::Input`, owned): the
+/// argument is the request body for a JSON POST, the path parameter for a
+/// GET with one, and `{"csv": text, "query": {…}}` for a CSV upload.
+#[derive(Debug, Clone, Default, Serialize)]
+pub struct CallInput {
+    /// Request body.
+    pub body: String,
+    /// Path parameter.
+    pub param: String,
+    /// URL query string.
+    pub query: String,
+}
+
+/// The input of `call` ([`CallInput`]).
+pub fn input(call: &Call) -> CallInput {
+    let op = operation(call);
+    match (op.method, op.media) {
+        (api::Method::Get, _) => {
+            CallInput { param: call.arg.as_str().unwrap_or_default().into(), ..CallInput::default() }
+        }
+        (_, api::Media::CsvRequest) => CallInput {
+            body: call.arg["csv"].as_str().unwrap_or_default().into(),
+            query: query_string(&call.arg["query"]),
+            ..CallInput::default()
+        },
+        _ => CallInput { body: call.arg.to_string(), ..CallInput::default() },
     }
+}
+
+/// HTTP method and path (with the query string) of a call.
+pub fn route(call: &Call) -> (&'static str, String) {
+    let (op, input) = (operation(call), input(call));
+    let path = op.path.replace("{id}", &input.param);
+    let method = if op.method == api::Method::Get { "GET" } else { "POST" };
+    if input.query.is_empty() { (method, path) } else { (method, format!("{path}?{}", input.query)) }
 }
 
 /// A JSON object of scalars as a URL query string.
@@ -73,40 +86,19 @@ fn query_string(query: &Value) -> String {
         .unwrap_or_default()
 }
 
+/// A reply body as an answer's JSON: the JSON it is, or the text (CSV) as
+/// a JSON string.
+fn body_value(text: &str) -> Value {
+    serde_json::from_str(text).unwrap_or_else(|_| Value::String(text.into()))
+}
+
 /// Runs a call through `core::api` directly, as the server and WASM do
 /// (with no clock, so solve times read 0, and a token never set).
 pub fn call_core(call: &Call) -> Answer {
-    let body = serde_json::to_vec(&call.arg).expect("serialisable");
-    let ctx = api::Ctx::detached();
-    let reply: Reply = match call.op.as_str() {
-        "health" => api::reply(Ok(api::health())),
-        "list_robots" => api::reply(Ok(api::list_robots())),
-        "get_robot" => api::reply(api::get_robot(call.arg.as_str().unwrap_or_default())),
-        "import_urdf" => api::call(&body, &ctx, api::import_urdf),
-        "forward_kinematics" => api::call(&body, &ctx, api::forward_kinematics),
-        "gait_plan" => api::call(&body, &ctx, api::gait_plan),
-        "com_ik" => api::call(&body, &ctx, api::com_ik),
-        "zmp_check" => api::call(&body, &ctx, api::zmp_check),
-        "multibody_zmp" => api::call(&body, &ctx, api::multibody_zmp),
-        "ft_zmp" => api::call(&body, &ctx, api::ft_zmp),
-        "static_check" => api::call(&body, &ctx, api::static_check),
-        "push_test" => api::call(&body, &ctx, api::push_test),
-        "ft_zmp_csv" => {
-            let query: api::FtCsvQuery = serde_json::from_value(call.arg["query"].clone()).expect("a CSV query");
-            api::reply(api::ft_zmp_csv(call.arg["csv"].as_str().unwrap_or_default(), &query, &ctx))
-        }
-        "inverse_dynamics" => api::call(&body, &ctx, api::inverse_dynamics),
-        "list_actuators" => api::reply(Ok(api::list_actuators())),
-        "size_actuators" => api::call(&body, &ctx, api::size_actuators),
-        "evaluate_drive" => api::call(&body, &ctx, api::evaluate_drive),
-        "parallelogram_preset" => api::reply(Ok(api::parallelogram::parallelogram_preset())),
-        "parallelogram_configuration" => api::call(&body, &ctx, api::parallelogram::parallelogram_configuration),
-        "parallelogram_forward" => api::call(&body, &ctx, api::parallelogram::parallelogram_forward),
-        "parallelogram_gait" => api::call(&body, &ctx, api::parallelogram::parallelogram_gait),
-        "parallelogram_turn" => api::call(&body, &ctx, api::parallelogram::parallelogram_turn),
-        other => panic!("no core operation {other}; add it to gaitlab_tests::call_core"),
-    };
-    Answer { status: reply.status, body: serde_json::from_str(&reply.body).expect("core replies are JSON") }
+    let i = input(call);
+    let reply: Reply = operation(call)
+        .call(&api::Input { body: i.body.as_bytes(), param: &i.param, query: &i.query }, &api::Ctx::detached());
+    Answer { status: reply.status, body: body_value(&reply.body) }
 }
 
 /// A request that must be rejected: a name for the message, the
@@ -170,12 +162,24 @@ impl TestServer {
         content_type: Option<&str>,
         body: Vec<u8>,
     ) -> (u16, Vec<(String, String)>, String) {
+        let headers: Vec<(&str, &str)> = content_type.map(|ct| ("content-type", ct)).into_iter().collect();
+        self.send_with_headers_and(method, path, &headers, body)
+    }
+
+    /// [`TestServer::send_with_headers`] with any request headers.
+    pub fn send_with_headers_and(
+        &self,
+        method: &str,
+        path: &str,
+        request_headers: &[(&str, &str)],
+        body: Vec<u8>,
+    ) -> (u16, Vec<(String, String)>, String) {
         let url = format!("{}{path}", self.base);
         self.runtime.block_on(async {
             let method = reqwest::Method::from_bytes(method.as_bytes()).expect("method");
             let mut req = self.client.request(method, url).body(body);
-            if let Some(ct) = content_type {
-                req = req.header("content-type", ct);
+            for (name, value) in request_headers {
+                req = req.header(*name, *value);
             }
             let resp = req.send().await.expect("the server answers");
             let status = resp.status().as_u16();
@@ -240,17 +244,24 @@ impl TestServer {
     /// Runs a call over HTTP.
     pub fn call(&self, call: &Call) -> Answer {
         let (method, path) = route(call);
-        let (status, _, text) = if method == "GET" {
-            self.send("GET", &path, None, Vec::new())
-        } else if call.op == "ft_zmp_csv" {
-            self.send(method, &path, Some("text/csv"), call.arg["csv"].as_str().unwrap_or_default().as_bytes().to_vec())
-        } else {
-            self.send(method, &path, Some("application/json"), serde_json::to_vec(&call.arg).expect("json"))
+        let op = operation(call);
+        let body = input(call).body.into_bytes();
+        let (status, _, text) = match (op.method, op.media) {
+            (api::Method::Get, _) => self.send("GET", &path, None, Vec::new()),
+            (_, api::Media::CsvRequest) => self.send(method, &path, Some("text/csv"), body),
+            (_, api::Media::CsvReply) => {
+                let (status, headers, text) = self.send_with_headers_and(
+                    method,
+                    &path,
+                    &[("content-type", "application/json"), ("accept", "text/csv")],
+                    body,
+                );
+                let ct = headers.into_iter().find(|(k, _)| k == "content-type").map(|(_, v)| v).unwrap_or_default();
+                (status, ct, text)
+            }
+            _ => self.send(method, &path, Some("application/json"), body),
         };
-        Answer {
-            status,
-            body: serde_json::from_str(&text).unwrap_or_else(|e| panic!("{path}: non-JSON body ({e}): {text}")),
-        }
+        Answer { status, body: body_value(&text) }
     }
 }
 
@@ -279,7 +290,8 @@ pub fn call_wasm(calls: &[Call]) -> Vec<Answer> {
     {
         use std::io::Write;
         let mut stdin = child.stdin.take().expect("stdin");
-        stdin.write_all(&serde_json::to_vec(calls).expect("json")).expect("write calls");
+        let inputs: Vec<Value> = calls.iter().map(|c| serde_json::json!({"op": c.op, "input": input(c)})).collect();
+        stdin.write_all(&serde_json::to_vec(&inputs).expect("json")).expect("write calls");
     }
     let out = child.wait_with_output().expect("node finishes");
     assert!(out.status.success(), "wasm-call.mjs failed: {}", String::from_utf8_lossy(&out.stderr));

@@ -1,11 +1,12 @@
 //! gaitlab-wasm: the calculator's core for the browser and Node.
 //!
-//! One export per API operation, taking and returning the same JSON as the
-//! HTTP API (`core::api` does the parsing and serialising for both, so the
-//! bytes are the same). A failed call throws the problem JSON string —
-//! the RFC 9457 object the server would send, `status` included.
+//! One export, [`call`], runs any API operation of `core::api::OPERATIONS`
+//! by name, taking and returning the same JSON as the HTTP API (`core::api`
+//! does the parsing and serialising for both, so the bytes are the same). A
+//! failed call throws the problem JSON string — the RFC 9457 object the
+//! server would send, `status` included.
 
-use gaitlab_core::api::{self, Cancel, Ctx, Reply};
+use gaitlab_core::api::{self, Cancel, Ctx};
 use wasm_bindgen::prelude::wasm_bindgen;
 
 #[wasm_bindgen]
@@ -32,149 +33,19 @@ fn ctx() -> Ctx<'static> {
     Ctx::new(&DateClock, Cancel::never())
 }
 
-fn into_result(reply: Reply) -> Result<String, String> {
-    if reply.is_problem() { Err(reply.body) } else { Ok(reply.body) }
-}
-
-/// `GET /healthz`.
+/// Runs the operation `op` of `core::api::OPERATIONS` on its input: `body`
+/// the request body (JSON, or the CSV of `ft_zmp_csv`; empty for a GET),
+/// `param` the path parameter (`get_robot`'s id), `query` the URL query
+/// string (`ft_zmp_csv`'s set-up, `sensor_height_m=0.03&mu=0.8`). Returns
+/// the reply body; throws the problem JSON (404 for an unknown `op`).
 #[wasm_bindgen]
-pub fn health() -> Result<String, String> {
-    into_result(api::reply(Ok(api::health())))
-}
-
-/// `GET /v1/robots`.
-#[wasm_bindgen]
-pub fn list_robots() -> Result<String, String> {
-    into_result(api::reply(Ok(api::list_robots())))
-}
-
-/// `GET /v1/robots/{id}`.
-#[wasm_bindgen]
-pub fn get_robot(id: &str) -> Result<String, String> {
-    into_result(api::reply(api::get_robot(id)))
-}
-
-/// `POST /v1/robots/import/urdf`.
-#[wasm_bindgen]
-pub fn import_urdf(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::import_urdf))
-}
-
-/// `POST /v1/kinematics/forward`.
-#[wasm_bindgen]
-pub fn forward_kinematics(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::forward_kinematics))
-}
-
-/// `POST /v1/kinematics/com-ik`.
-#[wasm_bindgen]
-pub fn com_ik(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::com_ik))
-}
-
-/// `POST /v1/gait/plan` (JSON).
-#[wasm_bindgen]
-pub fn gait_plan(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::gait_plan))
-}
-
-/// `POST /v1/gait/plan` with `Accept: text/csv`.
-#[wasm_bindgen]
-pub fn gait_plan_csv(request: &str) -> Result<String, String> {
-    into_result(api::call_csv(request.as_bytes(), &ctx(), api::gait_plan_csv))
-}
-
-/// `POST /v1/stability/zmp-check`.
-#[wasm_bindgen]
-pub fn zmp_check(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::zmp_check))
-}
-
-/// `POST /v1/stability/multibody-zmp`.
-#[wasm_bindgen]
-pub fn multibody_zmp(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::multibody_zmp))
-}
-
-/// `POST /v1/stability/ft-zmp` (JSON).
-#[wasm_bindgen]
-pub fn ft_zmp(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::ft_zmp))
-}
-
-/// `POST /v1/stability/ft-zmp` with a CSV body; `query` is the query
-/// string's parameters as a JSON object.
-#[wasm_bindgen]
-pub fn ft_zmp_csv(csv: &str, query: &str) -> Result<String, String> {
-    let reply = match api::parse::<api::FtCsvQuery>(query.as_bytes()) {
-        Ok(q) => api::reply(api::ft_zmp_csv(csv, &q, &ctx())),
-        Err(p) => api::reply::<()>(Err(p)),
+pub fn call(op: &str, body: &str, param: &str, query: &str) -> Result<String, String> {
+    let reply = match api::operation(op) {
+        Some(operation) => operation.call(&api::Input { body: body.as_bytes(), param, query }, &ctx()),
+        None => api::reply::<()>(Err(api::Problem::new(
+            api::ProblemKind::NotFound,
+            format!("no operation {op:?}; the operations are core::api::OPERATIONS (the spec's operationIds)"),
+        ))),
     };
-    into_result(reply)
-}
-
-/// `POST /v1/stability/static`.
-#[wasm_bindgen]
-pub fn static_check(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::static_check))
-}
-
-/// `POST /v1/stability/push`.
-#[wasm_bindgen]
-pub fn push_test(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::push_test))
-}
-
-/// `POST /v1/dynamics/inverse`.
-#[wasm_bindgen]
-pub fn inverse_dynamics(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::inverse_dynamics))
-}
-
-/// `GET /v1/actuators`.
-#[wasm_bindgen]
-pub fn list_actuators() -> Result<String, String> {
-    into_result(api::reply(Ok(api::list_actuators())))
-}
-
-/// `POST /v1/actuators/size`.
-#[wasm_bindgen]
-pub fn size_actuators(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::size_actuators))
-}
-
-/// `POST /v1/drives/evaluate`.
-#[wasm_bindgen]
-pub fn evaluate_drive(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::evaluate_drive))
-}
-
-/// `GET /v1/parallelogram/preset`.
-#[wasm_bindgen]
-pub fn parallelogram_preset() -> Result<String, String> {
-    into_result(api::reply(Ok(api::parallelogram::parallelogram_preset())))
-}
-
-/// `POST /v1/parallelogram/configuration`.
-#[wasm_bindgen]
-pub fn parallelogram_configuration(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::parallelogram::parallelogram_configuration))
-}
-
-/// `POST /v1/parallelogram/forward`.
-#[wasm_bindgen]
-pub fn parallelogram_forward(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::parallelogram::parallelogram_forward))
-}
-
-/// `POST /v1/parallelogram/gait`.
-#[wasm_bindgen]
-pub fn parallelogram_gait(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::parallelogram::parallelogram_gait))
-}
-
-/// `POST /v1/parallelogram/turn`.
-#[wasm_bindgen]
-pub fn parallelogram_turn(request: &str) -> Result<String, String> {
-    into_result(api::call(request.as_bytes(), &ctx(), api::parallelogram::parallelogram_turn))
+    if reply.is_problem() { Err(reply.body) } else { Ok(reply.body) }
 }

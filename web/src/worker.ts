@@ -55,57 +55,36 @@ interface Answer {
 
 const json = (text: string): Answer => ({ body: JSON.parse(text), transfer: [] });
 
-/** One call into the core. */
-function call(request: WorkerRequest): Answer {
+/** A request's argument as the WASM export's input: the request body (the CSV text for a CSV upload, nothing for a GET), the path parameter and the URL query string. */
+function input(request: WorkerRequest): [body: string, param: string, query: string] {
   switch (request.op) {
-    case "health":
-      return json(core.health());
-    case "list_robots":
-      return json(core.list_robots());
     case "get_robot":
-      return json(core.get_robot(request.arg));
-    case "import_urdf":
-      return json(core.import_urdf(JSON.stringify(request.arg)));
-    case "forward_kinematics":
-      return json(core.forward_kinematics(JSON.stringify(request.arg)));
-    case "com_ik":
-      return json(core.com_ik(JSON.stringify(request.arg)));
+      return ["", request.arg, ""];
+    case "ft_zmp_csv": {
+      const query = new URLSearchParams();
+      for (const [key, value] of Object.entries(request.arg.query)) {
+        if (value !== undefined && value !== null) query.set(key, String(value));
+      }
+      return [request.arg.csv, "", query.toString()];
+    }
+    default:
+      return [request.arg === null ? "" : JSON.stringify(request.arg), "", ""];
+  }
+}
+
+/** One call into the core, through its one export (`core::api::OPERATIONS` by name). */
+function call(request: WorkerRequest): Answer {
+  const text = core.call(request.op, ...input(request));
+  switch (request.op) {
     case "gait_plan": {
       // Parsed here, off the UI thread; the per-sample arrays travel as columns.
-      const text = core.gait_plan(JSON.stringify(request.arg));
       const { planned, buffers } = toPlannedGait(JSON.parse(text) as GaitPlanResponse, text);
       return { body: planned, transfer: buffers };
     }
     case "gait_plan_csv":
-      return { body: core.gait_plan_csv(JSON.stringify(request.arg)), transfer: [] };
-    case "zmp_check":
-      return json(core.zmp_check(JSON.stringify(request.arg)));
-    case "multibody_zmp":
-      return json(core.multibody_zmp(JSON.stringify(request.arg)));
-    case "ft_zmp":
-      return json(core.ft_zmp(JSON.stringify(request.arg)));
-    case "ft_zmp_csv":
-      return json(core.ft_zmp_csv(request.arg.csv, JSON.stringify(request.arg.query)));
-    case "static_check":
-      return json(core.static_check(JSON.stringify(request.arg)));
-    case "push_test":
-      return json(core.push_test(JSON.stringify(request.arg)));
-    case "list_actuators":
-      return json(core.list_actuators());
-    case "size_actuators":
-      return json(core.size_actuators(JSON.stringify(request.arg)));
-    case "evaluate_drive":
-      return json(core.evaluate_drive(JSON.stringify(request.arg)));
-    case "parallelogram_preset":
-      return json(core.parallelogram_preset());
-    case "parallelogram_configuration":
-      return json(core.parallelogram_configuration(JSON.stringify(request.arg)));
-    case "parallelogram_forward":
-      return json(core.parallelogram_forward(JSON.stringify(request.arg)));
-    case "parallelogram_gait":
-      return json(core.parallelogram_gait(JSON.stringify(request.arg)));
-    case "parallelogram_turn":
-      return json(core.parallelogram_turn(JSON.stringify(request.arg)));
+      return { body: text, transfer: [] };
+    default:
+      return json(text);
   }
 }
 

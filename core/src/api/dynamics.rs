@@ -21,7 +21,7 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ContactIn {
-    /// Friction coefficient μ, in (0, 10], default 0.8 (Zhu & Thomas 2023 §7.2).
+    /// Friction coefficient μ, in (0, 10], default 0.8 (rubber on dry concrete, Virgala et al. 2022 §7.2).
     #[serde(default)]
     pub friction: Option<f64>,
     /// Least normal force on a foot in double support (N, ≥ 0), default 5.
