@@ -150,5 +150,7 @@ fn every_gait_rejection_points_at_its_field_on_all_three_paths() {
         ),
     ];
     cases.extend(more);
+    // The CSV form answers its problems as JSON like the JSON form.
+    cases.push(("a huge dt, as CSV", "gait_plan_csv", request(|r| r["dt_s"] = json!(1e308)), "/dt_s"));
     assert_rejections(&cases);
 }

@@ -16,6 +16,8 @@ import type {
   FtZmpRequest,
   FtZmpResponse,
   GaitPlanRequest,
+  InverseDynamicsRequest,
+  InverseDynamicsResponse,
   Health,
   MultibodyZmpRequest,
   MultibodyZmpResponse,
@@ -77,6 +79,8 @@ export interface Operations {
   static_check: { arg: StaticRequest; body: StaticResponse };
   /** `POST /v1/stability/push`: a push during a planned walk, with capture-point control. */
   push_test: { arg: PushRequest; body: PushResponse };
+  /** `POST /v1/dynamics/inverse`: joint torques, foot wrenches and CoPs along a plan or a trajectory. */
+  inverse_dynamics: { arg: InverseDynamicsRequest; body: InverseDynamicsResponse };
   /** `GET /v1/actuators`: the catalogue, with every entry's ratings and sources. */
   list_actuators: { arg: null; body: ActuatorList };
   /** `POST /v1/actuators/size`: a gait's joint loads held against actuator ratings, per joint group. */

@@ -16,7 +16,7 @@
 //! and the F/T CSV body are also mutated as text. Case `i` of seed `S` is
 //! always the same input, so any case replays with `--case i`.
 //!
-//! Every call goes through `ops::OPS`, the way the server and the WASM
+//! Every call goes through `ops::OPS` (`core::api::OPERATIONS`), the way the server and the WASM
 //! bundle call core, under `catch_unwind` on a 2 MiB stack (a tokio
 //! blocking thread's). The cases of one operation run in a child process
 //! (under `ulimit -v`, so a runaway allocation aborts it instead of the
@@ -115,7 +115,7 @@ fn parse_args() -> Result<Option<Args>, String> {
                     .collect::<Result<_, _>>()?;
             }
             "--list" => {
-                for op in OPS {
+                for op in OPS.iter() {
                     println!("{:<28} POST {}", op.name, op.path);
                 }
                 return Ok(None);
@@ -165,7 +165,7 @@ impl Corpus {
         ops::spec_strings(&spec, &mut strings);
         let mut seeds = BTreeMap::new();
         let mut donors = Vec::new();
-        for op in OPS {
+        for op in OPS.iter() {
             let s = ops::seeds(op, &spec);
             assert!(!s.is_empty(), "{}: no seeds (no spec example and no golden case)", op.name);
             for seed in &s {
@@ -290,7 +290,7 @@ enum Outcome {
 }
 
 fn run(op: &Op, input: &Input) -> Outcome {
-    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| (op.call)(input))) {
+    match std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| op.call(input))) {
         Ok(reply) => Outcome::Reply { status: reply.status, defect: reply_defect(&reply) },
         Err(_) => Outcome::Panic(PANIC.with(|p| p.borrow_mut().take()).unwrap_or_else(|| "panic".into())),
     }
@@ -496,17 +496,7 @@ fn write_input(dir: &Path, stem: &str, op: &Op, input: &Input) -> PathBuf {
 
 /// How to send a written input to a running server.
 fn curl(op: &Op, body: &Path, input: &Input) -> String {
-    let query = match &input.query {
-        Some(q) => match serde_json::from_slice::<serde_json::Map<String, Value>>(q) {
-            Ok(m) => {
-                let pairs: Vec<String> =
-                    m.iter().map(|(k, v)| format!("{k}={}", v.to_string().trim_matches('"'))).collect();
-                format!("?{}", pairs.join("&"))
-            }
-            Err(_) => "?<query not representable>".into(),
-        },
-        None => String::new(),
-    };
+    let query = input.query_string().map(|q| format!("?{q}")).unwrap_or_default();
     let ct = if op.header.starts_with("accept") {
         format!("-H '{JSON_CT}' -H '{}'", op.header)
     } else {
@@ -537,7 +527,7 @@ fn replay(args: &Args, case: u64) -> i32 {
     println!("input ({} bytes): {}", generated.input.body.len(), path.display());
     println!("  {}", curl(op, &path, &generated.input));
     let started = Instant::now();
-    let reply = (op.call)(&generated.input);
+    let reply = op.call(&generated.input);
     let elapsed = started.elapsed();
     println!("status {} ({}) in {:.3} s", reply.status, reply.content_type, elapsed.as_secs_f64());
     let head: String = reply.body.chars().take(800).collect();

@@ -684,7 +684,13 @@ pub fn mutate_urdf(urdf: &mut String, rng: &mut Rng) {
             }
             // Structure broken: a truncation, a stray tag, an entity bomb,
             // a declaration, CDATA.
-            8 => urdf.truncate(rng.below(urdf.len() + 1)),
+            8 => {
+                let mut at = rng.below(urdf.len() + 1);
+                while !urdf.is_char_boundary(at) {
+                    at -= 1;
+                }
+                urdf.truncate(at);
+            }
             9 => {
                 let junk = *rng.pick(&[
                     "</link>",

@@ -1,21 +1,36 @@
 //! The operations under test and their seed inputs.
 //!
-//! [`OPS`] is the one place that says how each operation is called: the
-//! way the server's routes and the WASM exports call it, through
-//! `api::call` on the body bytes. A change of the operations' signatures
-//! is a one-line change per operation here.
+//! [`OPS`] is every POST operation of `core::api::OPERATIONS`, called
+//! exactly as the server and the WASM bundle call it: the table's entry on
+//! the body bytes (and, for the CSV upload, the query string).
 
 use crate::mutate::J;
-use gaitlab_core::api::{self, Reply};
+use gaitlab_core::api::{self, Media, Method, Reply};
 use serde_json::{Value, json};
 use std::path::Path;
+use std::sync::LazyLock;
 
 /// One case's input: the body bytes, and for the CSV form of the F/T ZMP
-/// the query parameters as a JSON object (as the WASM export takes them).
+/// the query parameters as a JSON object (mutated as JSON, sent as a URL
+/// query string).
 #[derive(Debug, Clone, Default)]
 pub struct Input {
     pub body: Vec<u8>,
     pub query: Option<Vec<u8>>,
+}
+
+impl Input {
+    /// The query as a URL query string: each member of the JSON object as
+    /// `key=value`; `None` when it is not a JSON object (sent as it is).
+    pub fn query_string(&self) -> Option<String> {
+        let q = self.query.as_ref()?;
+        match serde_json::from_slice::<serde_json::Map<String, Value>>(q) {
+            Ok(m) => Some(
+                m.iter().map(|(k, v)| format!("{k}={}", v.to_string().trim_matches('"'))).collect::<Vec<_>>().join("&"),
+            ),
+            Err(_) => Some(String::from_utf8_lossy(q).into_owned()),
+        }
+    }
 }
 
 /// How an operation's inputs are generated.
@@ -31,163 +46,48 @@ pub enum Kind {
 
 /// An operation under test.
 pub struct Op {
-    /// The WASM export's name (`tests/src/lib.rs`'s operation names).
+    /// The table's entry.
+    pub operation: &'static api::Operation,
+    /// Its name (`core::api::OPERATIONS`).
     pub name: &'static str,
-    /// The HTTP route and the spec path whose request example seeds it.
+    /// Its HTTP path.
     pub path: &'static str,
     /// Extra `curl` header for the route (`accept` for the CSV plan).
     pub header: &'static str,
     pub kind: Kind,
-    /// The call, exactly as the server and the WASM bundle make it.
-    pub call: fn(&Input) -> Reply,
 }
 
-const JSON: &str = "content-type: application/json";
-
-/// Every POST operation. The call table.
-pub const OPS: &[Op] = &[
-    Op {
-        name: "import_urdf",
-        path: "/v1/robots/import/urdf",
-        header: JSON,
-        kind: Kind::Urdf,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::import_urdf),
-    },
-    Op {
-        name: "forward_kinematics",
-        path: "/v1/kinematics/forward",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::forward_kinematics),
-    },
-    Op {
-        name: "com_ik",
-        path: "/v1/kinematics/com-ik",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::com_ik),
-    },
-    Op {
-        name: "gait_plan",
-        path: "/v1/gait/plan",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::gait_plan),
-    },
-    Op {
-        name: "gait_plan_csv",
-        path: "/v1/gait/plan",
-        header: "accept: text/csv",
-        kind: Kind::Json,
-        call: |i| api::call_csv(&i.body, &api::Ctx::detached(), api::gait_plan_csv),
-    },
-    Op {
-        name: "zmp_check",
-        path: "/v1/stability/zmp-check",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::zmp_check),
-    },
-    Op {
-        name: "multibody_zmp",
-        path: "/v1/stability/multibody-zmp",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::multibody_zmp),
-    },
-    Op {
-        name: "ft_zmp",
-        path: "/v1/stability/ft-zmp",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::ft_zmp),
-    },
-    Op {
-        name: "ft_zmp_csv",
-        path: "/v1/stability/ft-zmp",
-        header: "content-type: text/csv",
-        kind: Kind::FtCsv,
-        call: ft_zmp_csv,
-    },
-    Op {
-        name: "static_check",
-        path: "/v1/stability/static",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::static_check),
-    },
-    Op {
-        name: "push_test",
-        path: "/v1/stability/push",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::push_test),
-    },
-    Op {
-        name: "inverse_dynamics",
-        path: "/v1/dynamics/inverse",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::inverse_dynamics),
-    },
-    Op {
-        name: "size_actuators",
-        path: "/v1/actuators/size",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::size_actuators),
-    },
-    Op {
-        name: "evaluate_drive",
-        path: "/v1/drives/evaluate",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::evaluate_drive),
-    },
-    Op {
-        name: "parallelogram_configuration",
-        path: "/v1/parallelogram/configuration",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::parallelogram::parallelogram_configuration),
-    },
-    Op {
-        name: "parallelogram_forward",
-        path: "/v1/parallelogram/forward",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::parallelogram::parallelogram_forward),
-    },
-    Op {
-        name: "parallelogram_gait",
-        path: "/v1/parallelogram/gait",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::parallelogram::parallelogram_gait),
-    },
-    Op {
-        name: "parallelogram_turn",
-        path: "/v1/parallelogram/turn",
-        header: JSON,
-        kind: Kind::Json,
-        call: |i| api::call(&i.body, &api::Ctx::detached(), api::parallelogram::parallelogram_turn),
-    },
-];
-
-/// The CSV form as the server's route runs it: the query first (a 422),
-/// then the body's UTF-8 (a 400), then core.
-fn ft_zmp_csv(i: &Input) -> Reply {
-    let query = match api::parse::<api::FtCsvQuery>(i.query.as_deref().unwrap_or(b"{}")) {
-        Ok(q) => q,
-        Err(p) => return api::reply::<()>(Err(p)),
-    };
-    match std::str::from_utf8(&i.body) {
-        Ok(text) => api::reply(api::ft_zmp_csv(text, &query, &api::Ctx::detached())),
-        Err(_) => {
-            api::reply::<()>(Err(api::Problem::new(api::ProblemKind::MalformedJson, "the CSV body is not UTF-8 text")))
-        }
+impl Op {
+    /// The call, exactly as the server and the WASM bundle make it.
+    pub fn call(&self, input: &Input) -> Reply {
+        let query = input.query_string().unwrap_or_default();
+        self.operation
+            .call(&api::Input { body: &input.body, query: &query, ..api::Input::default() }, &api::Ctx::detached())
     }
 }
+
+/// Every POST operation.
+pub static OPS: LazyLock<Vec<Op>> = LazyLock::new(|| {
+    api::OPERATIONS
+        .iter()
+        .filter(|o| o.method == Method::Post)
+        .map(|o| Op {
+            operation: o,
+            name: o.name,
+            path: o.path,
+            header: match o.media {
+                Media::Json => "content-type: application/json",
+                Media::CsvReply => "accept: text/csv",
+                Media::CsvRequest => "content-type: text/csv",
+            },
+            kind: match o.media {
+                Media::CsvRequest => Kind::FtCsv,
+                _ if o.name == "import_urdf" => Kind::Urdf,
+                _ => Kind::Json,
+            },
+        })
+        .collect()
+});
 
 /// A seed: a JSON tree (for the CSV form, `{"csv": text, "query": {…}}`).
 pub type Seed = J;
