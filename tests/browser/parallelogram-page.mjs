@@ -200,6 +200,8 @@ async function run() {
   if (!csvLines[0]?.startsWith("t_s,step,phase,contact,alpha_rad") || csvLines.length !== maxFrame + 2) await fail(`the CSV has ${csvLines.length} lines (expected ${maxFrame + 2}), starting "${csvLines[0]}"`);
 
   // The permalink restores the inputs.
+  // The link of the inputs last run, once it is encoded (asynchronously: the box is marked pending until then).
+  await page.waitForSelector("#pg-permalink:not([data-pending])", { state: "attached", timeout: 15000 });
   const permalink = await page.inputValue("#pg-permalink");
   if (!permalink.includes("#/parallelogram?s=")) await fail(`the permalink reads "${permalink}"`);
   before = await runsOf(page, "#pg-gait");

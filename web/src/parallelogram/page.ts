@@ -147,11 +147,15 @@ export class ParallelogramPage {
   private async syncUrl(): Promise<void> {
     const current = this.linking.next();
     // No link while the inputs' one is encoded: a link opened meanwhile (even the last one) is restored.
+    // The box says so (`data-pending`) until the newest link is in it.
     this.param = null;
+    const box = byId<HTMLInputElement>("pg-permalink");
+    box.dataset.pending = "";
     const param = await encodeParallelogram(this.input());
     if (!current()) return; // A newer link is on its way.
     this.param = param;
-    byId<HTMLInputElement>("pg-permalink").value = this.permalink();
+    box.value = this.permalink();
+    delete box.dataset.pending;
     byId<HTMLButtonElement>("pg-copy-link").disabled = false;
     byId<HTMLButtonElement>("pg-download-config-json").disabled = this.config.solved === undefined;
     if (location.hash.startsWith("#/parallelogram")) history.replaceState(null, "", `#/parallelogram?s=${this.param}`);
