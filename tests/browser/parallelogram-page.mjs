@@ -207,6 +207,9 @@ async function run() {
   before = await runsOf(page, "#pg-gait");
   await page.click('#pg-gait [data-slope-deg="-8"]');
   await waitForGood(page, "#pg-gait", "#pg-gait-status", before, "the gait at −8°");
+  // Its link is encoded after the run (asynchronously); until then the address still holds the
+  // permalink's, and setting the same hash again would change nothing.
+  await page.waitForSelector("#pg-permalink:not([data-pending])", { state: "attached", timeout: 15000 });
   before = await runsOf(page, "#pg-gait");
   await page.evaluate((hash) => {
     location.hash = hash;

@@ -111,20 +111,29 @@ pub fn assert_rejections(cases: &[Rejection]) {
     let calls: Vec<Call> = cases.iter().map(|(_, op, arg, _)| Call { op: (*op).into(), arg: arg.clone() }).collect();
     let server = TestServer::start(gaitlab_server::Config::default());
     let wasm = call_wasm(&calls);
+    // Every case on every path, and every failure reported, each by its name.
+    let mut failures = Vec::new();
     for ((name, _, _, pointer), (call, w)) in cases.iter().zip(calls.iter().zip(&wasm)) {
         for (path, answer) in [("core", call_core(call)), ("HTTP", server.call(call)), ("WASM", w.clone())] {
-            assert_eq!(answer.status, 422, "{name} via {path}: {}", answer.body);
             let pointers: Vec<&str> = answer.body["errors"]
                 .as_array()
                 .map(|e| e.iter().filter_map(|e| e["pointer"].as_str()).collect())
                 .unwrap_or_default();
-            assert!(
-                pointers.contains(pointer),
-                "{name} via {path}: expected {pointer:?}, got {pointers:?}: {}",
-                answer.body
-            );
+            if answer.status != 422 || !pointers.contains(pointer) {
+                failures.push(format!(
+                    "{name} via {path}: expected 422 at {pointer:?}, got {} at {pointers:?}: {}",
+                    answer.status, answer.body
+                ));
+            }
         }
     }
+    assert!(
+        failures.is_empty(),
+        "{} of {} rejections failed:\n{}",
+        failures.len(),
+        3 * cases.len(),
+        failures.join("\n")
+    );
 }
 
 /// A gaitlab server on 127.0.0.1 at a free port, for the life of the value.

@@ -58,12 +58,17 @@ fn subset(actual: &Value, expected: &Value) -> Value {
     }
 }
 
-fn check(name: &str, path: &str, g: &Golden, answer: &Answer) {
-    assert_eq!(answer.status, g.expected.status, "{name} via {path}: {}", answer.body);
-    let got = subset(&answer.body, &g.expected.body);
-    if let Some(d) = json_diff(&got, &g.expected.body, g.tolerance.relative, g.tolerance.absolute) {
-        panic!("{name} via {path}: {d} ({})", g.description);
+/// What is wrong with `answer` to golden case `name` via `path`, if anything.
+fn check(name: &str, path: &str, g: &Golden, answer: &Answer) -> Option<String> {
+    if answer.status != g.expected.status {
+        return Some(format!(
+            "{name} via {path}: status {} (expected {}): {}",
+            answer.status, g.expected.status, answer.body
+        ));
     }
+    let got = subset(&answer.body, &g.expected.body);
+    json_diff(&got, &g.expected.body, g.tolerance.relative, g.tolerance.absolute)
+        .map(|d| format!("{name} via {path}: {d} ({})", g.description))
 }
 
 #[test]
@@ -72,9 +77,18 @@ fn golden_cases_hold_through_core_http_and_wasm() {
     let server = TestServer::start(Config::default());
     let calls: Vec<Call> = cases.iter().map(|(_, g)| g.call.clone()).collect();
     let wasm = call_wasm(&calls);
+    // Every case on every path, and every failure reported, each by its name.
+    let mut failures = Vec::new();
     for ((name, g), wasm_answer) in cases.iter().zip(&wasm) {
-        check(name, "core", g, &call_core(&g.call));
-        check(name, "HTTP", g, &server.call(&g.call));
-        check(name, "WASM", g, wasm_answer);
+        failures.extend(check(name, "core", g, &call_core(&g.call)));
+        failures.extend(check(name, "HTTP", g, &server.call(&g.call)));
+        failures.extend(check(name, "WASM", g, wasm_answer));
     }
+    assert!(
+        failures.is_empty(),
+        "{} of {} golden checks failed:\n{}",
+        failures.len(),
+        3 * cases.len(),
+        failures.join("\n")
+    );
 }

@@ -1,26 +1,18 @@
 //! Every operation everywhere. `core::api::OPERATIONS` is the one place an
 //! operation is declared; this test fails, naming the operation, when the
 //! spec (`openapi/openapi.json`), the WASM bundle's `call` export, the page
-//! Worker's protocol (`web/src/protocol.ts`), the parity suite, the
-//! rejection suites or the spec's request examples lack it — or still have
-//! one the table does not.
+//! Worker's protocol (`web/src/protocol.ts`), the rejection suites or the
+//! spec's request examples lack it — or still have one the table does not.
+//! (The parity suite checks its own coverage against the table when it
+//! runs: `tests/tests/parity.rs`.)
 //!
-//! The parity and rejection suites are found by reading their source: an
-//! operation counts as covered where its name is a string literal between
-//! a `(` or `,` and a `,` — an operation argument of `call("…", …)` or of
-//! a rejection tuple `("what", "op", request, "/pointer")` — not where it
-//! is a JSON field name (`r["com_ik"]`, `"com_ik": …`).
+//! The rejection suites are found by reading their source: an operation
+//! counts as covered where its name is a string literal between a `(` or
+//! `,` and a `,` — the operation of a rejection tuple `("what", "op",
+//! request, "/pointer")` — not where it is a JSON field name
+//! (`r["com_ik"]`, `"com_ik": …`).
 
 #![allow(clippy::unwrap_used)] // a failed unwrap is a failed test
-
-/// What is known to be missing, each to be added (issue 11) and then
-/// struck from here: the test fails on anything missing that is not
-/// listed, and on a listed gap that is no longer missing.
-const KNOWN_GAPS: &[&str] = &[
-    // The CSV text of a plan compared across builds needs a numeric
-    // comparison of its cells (the JSON plan's parity covers the numbers).
-    "gait_plan_csv: no case in tests/tests/parity.rs",
-];
 
 use gaitlab_core::api::{Media, Method, OPERATIONS, operation};
 use gaitlab_tests::{Call, call_wasm, repo_root};
@@ -58,7 +50,7 @@ fn called(source: &str) -> Vec<String> {
 }
 
 #[test]
-fn every_operation_has_its_route_export_protocol_entry_parity_and_rejection_cases_and_example() {
+fn every_operation_has_its_route_export_protocol_entry_rejection_case_and_example() {
     let spec: Value = serde_json::from_str(&read("openapi/openapi.json")).unwrap();
     let mut missing: Vec<String> = Vec::new();
 
@@ -130,8 +122,7 @@ fn every_operation_has_its_route_export_protocol_entry_parity_and_rejection_case
         }
     }
 
-    // A parity case for each; a rejection case for each POST.
-    let parity = called(&read("tests/tests/parity.rs"));
+    // A rejection case for each POST.
     let mut rejected = Vec::new();
     for entry in std::fs::read_dir(repo_root().join("tests/tests")).unwrap() {
         let path = entry.unwrap().path();
@@ -140,9 +131,6 @@ fn every_operation_has_its_route_export_protocol_entry_parity_and_rejection_case
         }
     }
     for o in OPERATIONS {
-        if !parity.iter().any(|n| n == o.name) {
-            missing.push(format!("{}: no case in tests/tests/parity.rs", o.name));
-        }
         if o.method == Method::Post && !rejected.iter().any(|n| n == o.name) {
             missing.push(format!("{}: no case in tests/tests/*_rejections.rs", o.name));
         }
@@ -156,14 +144,5 @@ fn every_operation_has_its_route_export_protocol_entry_parity_and_rejection_case
         }
     }
 
-    let new: Vec<&String> = missing.iter().filter(|m| !KNOWN_GAPS.contains(&m.as_str())).collect();
-    let closed: Vec<&&str> = KNOWN_GAPS.iter().filter(|g| !missing.iter().any(|m| m == *g)).collect();
-    println!("{} known gaps:\n{}", KNOWN_GAPS.len(), KNOWN_GAPS.join("\n"));
-    assert!(
-        new.is_empty(),
-        "{} missing:\n{}",
-        new.len(),
-        new.iter().map(|m| m.as_str()).collect::<Vec<_>>().join("\n")
-    );
-    assert!(closed.is_empty(), "no longer missing, strike from KNOWN_GAPS: {closed:?}");
+    assert!(missing.is_empty(), "{} missing:\n{}", missing.len(), missing.join("\n"));
 }

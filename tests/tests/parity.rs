@@ -236,25 +236,12 @@ fn server_and_wasm_give_equal_answers() {
     }
     // The list covers successes and failures, and every operation.
     assert!(wasm.iter().any(|a| a.status == 422) && wasm.iter().any(|a| a.status == 404));
-    for op in [
-        "gait_plan",
-        "com_ik",
-        "zmp_check",
-        "multibody_zmp",
-        "static_check",
-        "push_test",
-        "ft_zmp",
-        "ft_zmp_csv",
-        "inverse_dynamics",
-        "list_actuators",
-        "size_actuators",
-        "evaluate_drive",
-        "parallelogram_preset",
-        "parallelogram_configuration",
-        "parallelogram_forward",
-        "parallelogram_gait",
-        "parallelogram_turn",
-    ] {
-        assert!(calls.iter().any(|c| c.op == op), "parity does not cover {op}");
+    for op in gaitlab_core::api::OPERATIONS {
+        // Known gap: the CSV plan's text needs a cell-by-cell numeric
+        // comparison across builds (the JSON plan's parity covers its numbers).
+        if op.name == "gait_plan_csv" {
+            continue;
+        }
+        assert!(calls.iter().any(|c| c.op == op.name), "parity does not cover {}", op.name);
     }
 }
