@@ -1,5 +1,5 @@
-// Display units. The wire and the core speak SI and radians (DESIGN.md,
-// invariant 6); degrees, millimetres and rounding live here and only here.
+// Display units. The wire and the core speak SI and radians (ARCHITECTURE.md,
+// invariant 1); degrees, millimetres and rounding live here and only here.
 import type { JointType } from "./schema";
 
 const MINUS = "\u2212";
