@@ -5,16 +5,7 @@
 use crate::guard::{MAX_HEADER_BYTES, MAX_HEADERS, MAX_URI_BYTES};
 use crate::{Config, routes};
 use gaitlab_core::api::Problem;
-use gaitlab_core::api::drives::{MAX_CURVE_SAMPLES, MAX_GRID_SAMPLES};
-use gaitlab_core::api::limits::{
-    COM_IK_LEG_LINKS, MAX_COM_IK_WORK, MAX_FRAMES, MAX_FRICTION_COEFFICIENT, MAX_GRAVITY_MPS2, MAX_JOINTS, MAX_LINKS,
-    MAX_OUTPUT_VALUES, MAX_POLYGON_VERTICES, MAX_SAMPLE_PERIOD_S, MAX_URDF_BYTES, MAX_URDF_DEPTH, MAX_URDF_ELEMENTS,
-    MAX_URDF_JOINTS, MAX_URDF_LINKS, MAX_ZMP_QP_SAMPLES,
-};
-use gaitlab_core::api::motion::MAX_TRAJECTORY_SAMPLES;
-use gaitlab_core::kinematics::com_ik::NewtonConfig;
-use gaitlab_core::parallelogram::gait::{MAX_GAIT_SAMPLES, MAX_GAIT_STEPS};
-use gaitlab_core::parallelogram::turn::MAX_TURN_SAMPLES;
+use gaitlab_core::api::limits::CAPS;
 use utoipa::OpenApi as _;
 use utoipa::openapi::{HttpMethod, OpenApi, Ref, RefOr, ResponseBuilder, content::ContentBuilder};
 
@@ -66,20 +57,10 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          **Limits.** Request body ≤ {body} bytes (413 beyond; server flag `--max-body-bytes`); each solve \
          ≤ {timeout} s including queueing (503 `solve_timeout`; `--solve-timeout-ms`): a solve past it is \
          stopped, and the 503 is sent once its slot is free again; concurrent solves bounded \
-         (`--max-concurrent-solves`; 503 `overloaded` when none frees up in time). Models: ≤ \
-         {MAX_LINKS} links, ≤ {MAX_JOINTS} joints, ≤ {MAX_FRAMES} frames, ≤ {MAX_POLYGON_VERTICES} sole \
-         vertices; URDF text ≤ {MAX_URDF_BYTES} bytes, elements nested ≤ {MAX_URDF_DEPTH} deep, ≤ \
-         {MAX_URDF_ELEMENTS} elements, ≤ {MAX_URDF_LINKS} `<link>` and ≤ {MAX_URDF_JOINTS} `<joint>` elements (links \
-         merged through fixed joints become frames), and the imported model within the model limits. Explicit joint trajectories ≤ {MAX_TRAJECTORY_SAMPLES} \
-         samples; drive curves ≤ {MAX_CURVE_SAMPLES} samples, ankle grids ≤ {MAX_GRID_SAMPLES}² poses; \
-         parallelogram gaits ≤ {MAX_GAIT_STEPS} steps and ≤ {MAX_GAIT_SAMPLES} samples, turns ≤ {MAX_TURN_SAMPLES} samples. \
-         Physical constants a request may set: gravity ≤ {MAX_GRAVITY_MPS2} m/s², friction coefficients in (0, \
-         {MAX_FRICTION_COEFFICIENT}], sample periods in (0, {MAX_SAMPLE_PERIOD_S}] s. \
-         Work and replies are capped too, before anything is solved (422 `invalid_request` naming the field \
-         to shrink and what fits): CoM IK work — CoM targets (or plan samples) × evaluations at the \
-         iteration cap (CCGD: 1 per iteration; Newton: {newton}) × (the robot's links + {COM_IK_LEG_LINKS}) — ≤ \
-         {MAX_COM_IK_WORK}; plans with the `zmp_qp` generator ≤ {MAX_ZMP_QP_SAMPLES} samples; every reply ≤ \
-         {MAX_OUTPUT_VALUES} numbers (samples × fields, about 40 MB of JSON).\n\n\
+         (`--max-concurrent-solves`; 503 `overloaded` when none frees up in time). A request's sizes, its \
+         work and its reply are capped before anything is solved, and a physical constant it sets must be \
+         in range (422 `invalid_request` naming the field to shrink and what fits; ranges are open at 0):\n\n\
+         {caps}\n\n\
          **Connections.** URI ≤ {MAX_URI_BYTES} bytes (414); ≤ {MAX_HEADERS} headers of ≤ {MAX_HEADER_BYTES} bytes \
          in all (431); a declared `Content-Length` over the body limit is answered 413 before the body is read \
          (and `Expect: 100-continue` then gets no `100 Continue`). A request's headers must arrive within \
@@ -103,7 +84,7 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
         conns = config.max_connections,
         budget = config.reply_budget_bytes >> 20,
         memory = config.solve_memory_bytes >> 20,
-        newton = NewtonConfig::default().max_halvings + 2,
+        caps = CAPS.iter().map(|c| format!("- {}", c.line())).collect::<Vec<_>>().join("\n"),
     ));
     for (path, item) in doc.paths.paths.iter_mut() {
         for (method, op) in [(HttpMethod::Get, &mut item.get), (HttpMethod::Post, &mut item.post)] {
@@ -142,4 +123,18 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
         }
     }
     doc
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The spec's limits are the core's caps table, every entry of it.
+    #[test]
+    fn the_spec_lists_every_cap() {
+        let description = openapi().info.description.unwrap_or_default();
+        let missing: Vec<_> = CAPS.iter().filter(|c| !description.contains(&format!("- {}", c.line()))).collect();
+        assert!(missing.is_empty(), "caps missing from the spec's limits: {missing:?}");
+        assert!(description.contains("- samples of a gait plan: ≤ 60,000\n"), "{description}");
+    }
 }

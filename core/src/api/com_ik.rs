@@ -4,6 +4,7 @@
 use super::cancel::cancelled;
 use super::gait::{ComIkIn, ComIkMethodIn};
 use super::kinematics::finite_origin;
+use super::limits::MAX_COM_TARGETS;
 use super::limits::{MAX_OUTPUT_VALUES, admit_output, check_com_ik_work, output_values};
 use super::memory::Work;
 use super::model::{Origin, RobotRef};
@@ -14,9 +15,6 @@ use crate::kinematics::com_ik::{ComIk, ComIkError, ComIkTarget};
 use crate::model::Side;
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
-
-/// Most CoM targets in one request.
-pub const MAX_COM_TARGETS: usize = 60_000;
 
 /// CoM targets with fixed feet.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -5,6 +5,7 @@
 use super::Ctx;
 use super::cancel::{Cancel, Cancelled};
 use super::kinematics::finite_origin;
+use super::limits::MAX_FT_SAMPLES;
 use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
 use super::memory::Work;
 use super::model::Origin;
@@ -16,9 +17,6 @@ use crate::stability::ft_zmp::{
 };
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
-
-/// Most samples in one request.
-pub const MAX_FT_SAMPLES: usize = 200_000;
 
 /// One foot's reading: the ground reaction on the foot, in sensor axes,
 /// its moment about the sensor origin.

@@ -4,6 +4,7 @@
 
 use super::cancel::cancelled;
 use super::json;
+use super::limits::MAX_PLAN_SAMPLES;
 use super::limits::{MAX_ZMP_QP_SAMPLES, check_com_ik_work, check_output, output_values};
 use super::memory::{self, Work};
 use super::model::{RobotRef, SideName};
@@ -21,10 +22,6 @@ use crate::model::Side;
 use crate::model::{JointKind, Model};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
-
-/// Most samples a plan request may produce (the response holds every
-/// sample: 60,000 samples is 5 minutes at 5 ms).
-pub const MAX_PLAN_SAMPLES: usize = 60_000;
 
 fn default_initial_double_support() -> f64 {
     1.0

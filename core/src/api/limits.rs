@@ -9,7 +9,10 @@
 //! # Sizes, work and time
 //!
 //! Sizes are capped where they are parsed (samples, targets, steps, model
-//! items: the constants below and beside their operations). Where the work
+//! items: the constants below, and the few the domain enforces itself, such
+//! as a plan's steps). [`CAPS`] lists every one of them with the physical
+//! ranges; the spec's limits are generated from it, and a test fails on a
+//! `MAX_…` constant of the crate that it lacks. Where the work
 //! is not proportional to the size, it has a cap of its own, checked before
 //! solving from the request's own numbers:
 //!
@@ -97,6 +100,182 @@ pub const MAX_FRICTION_COEFFICIENT: f64 = 10.0;
 /// Longest sample period accepted (s): a slower sampling resolves no
 /// step, and sample times `k·dt` stay finite.
 pub const MAX_SAMPLE_PERIOD_S: f64 = 1.0;
+
+/// Most samples a gait plan request may produce (the response holds every
+/// sample: 60,000 samples is 5 minutes at 5 ms).
+pub const MAX_PLAN_SAMPLES: usize = 60_000;
+/// Most CoM targets in one CoM IK request.
+pub const MAX_COM_TARGETS: usize = 60_000;
+/// Most samples in an explicit joint trajectory (100 s at 1 kHz).
+pub const MAX_TRAJECTORY_SAMPLES: usize = 100_000;
+/// Most F/T readings in one request (JSON or CSV).
+pub const MAX_FT_SAMPLES: usize = 200_000;
+/// Most points in one series checked against support polygons.
+pub const MAX_SERIES_SAMPLES: usize = 1_000_000;
+/// Most support polygons in one series check.
+pub const MAX_POLYGONS: usize = 10_000;
+/// Most vertices of one support polygon in a series check.
+pub const MAX_VERTICES: usize = 256;
+
+/// One cap a request meets, as the spec lists it.
+#[derive(Debug, Clone, Copy)]
+pub struct Cap {
+    /// The constant that holds it (`MAX_PLAN_SAMPLES`), wherever it is
+    /// enforced: a test finds every `MAX_` constant of the crate here.
+    pub name: &'static str,
+    /// What it bounds, as a user reads it.
+    pub what: &'static str,
+    /// The largest value allowed.
+    pub max: f64,
+    /// Its unit (`""` for a count).
+    pub unit: &'static str,
+}
+
+/// Every cap on a request's size and work, and the range of every physical
+/// constant a request may set, in the order the spec lists them (its
+/// "Limits" section is generated from this table). A request over one is a
+/// 422 `invalid_request` naming the field to shrink, before anything is
+/// solved. The server's own limits (body size, time, concurrency,
+/// connections) are its flags, described beside these.
+pub const CAPS: &[Cap] = &[
+    Cap { name: "MAX_LINKS", what: "links of a model", max: MAX_LINKS as f64, unit: "" },
+    Cap { name: "MAX_JOINTS", what: "joints of a model", max: MAX_JOINTS as f64, unit: "" },
+    Cap { name: "MAX_FRAMES", what: "frames of a model", max: MAX_FRAMES as f64, unit: "" },
+    Cap {
+        name: "MAX_POLYGON_VERTICES",
+        what: "vertices of a sole polygon",
+        max: MAX_POLYGON_VERTICES as f64,
+        unit: "",
+    },
+    Cap { name: "MAX_URDF_BYTES", what: "URDF text", max: MAX_URDF_BYTES as f64, unit: "bytes" },
+    Cap { name: "MAX_URDF_DEPTH", what: "nesting depth of URDF elements", max: MAX_URDF_DEPTH as f64, unit: "" },
+    Cap { name: "MAX_URDF_ELEMENTS", what: "elements of a URDF", max: MAX_URDF_ELEMENTS as f64, unit: "" },
+    Cap {
+        name: "MAX_URDF_LINKS",
+        what: "`<link>` elements of a URDF (links merged through fixed joints become frames)",
+        max: MAX_URDF_LINKS as f64,
+        unit: "",
+    },
+    Cap { name: "MAX_URDF_JOINTS", what: "`<joint>` elements of a URDF", max: MAX_URDF_JOINTS as f64, unit: "" },
+    Cap { name: "MAX_STEPS", what: "steps of a gait plan", max: crate::gait::footsteps::MAX_STEPS as f64, unit: "" },
+    Cap { name: "MAX_PLAN_SAMPLES", what: "samples of a gait plan", max: MAX_PLAN_SAMPLES as f64, unit: "" },
+    Cap {
+        name: "MAX_SAMPLES",
+        what: "samples of a plan's timeline (any plan, including the ones push tests and checks build)",
+        max: crate::gait::timeline::MAX_SAMPLES as f64,
+        unit: "",
+    },
+    Cap {
+        name: "MAX_ZMP_QP_SAMPLES",
+        what: "samples of a plan with the `zmp_qp` generator",
+        max: MAX_ZMP_QP_SAMPLES as f64,
+        unit: "",
+    },
+    Cap {
+        name: "MAX_PREVIEW_SAMPLES",
+        what: "preview horizon of preview control, in samples",
+        max: crate::gait::preview_control::MAX_PREVIEW_SAMPLES as f64,
+        unit: "",
+    },
+    Cap { name: "MAX_COM_TARGETS", what: "CoM targets of a CoM IK request", max: MAX_COM_TARGETS as f64, unit: "" },
+    Cap {
+        name: "MAX_COM_IK_WORK",
+        what: "CoM IK work: CoM targets (or plan samples) × evaluations at the iteration cap (CCGD: 1 per \
+               iteration; Newton: max_halvings + 2) × (the robot's links + 16)",
+        max: MAX_COM_IK_WORK as f64,
+        unit: "link evaluations",
+    },
+    Cap {
+        name: "MAX_TRAJECTORY_SAMPLES",
+        what: "samples of an explicit joint trajectory, or of given joint loads",
+        max: MAX_TRAJECTORY_SAMPLES as f64,
+        unit: "",
+    },
+    Cap { name: "MAX_FT_SAMPLES", what: "F/T readings of one request", max: MAX_FT_SAMPLES as f64, unit: "" },
+    Cap { name: "MAX_SERIES_SAMPLES", what: "points of a ZMP check series", max: MAX_SERIES_SAMPLES as f64, unit: "" },
+    Cap { name: "MAX_POLYGONS", what: "support polygons of a ZMP check series", max: MAX_POLYGONS as f64, unit: "" },
+    Cap {
+        name: "MAX_VERTICES",
+        what: "vertices of one support polygon of a ZMP check",
+        max: MAX_VERTICES as f64,
+        unit: "",
+    },
+    Cap {
+        name: "MAX_CURVE_SAMPLES",
+        what: "samples of a drive curve",
+        max: super::drives::MAX_CURVE_SAMPLES as f64,
+        unit: "",
+    },
+    Cap {
+        name: "MAX_GRID_SAMPLES",
+        what: "samples per axis of a parallel-ankle grid",
+        max: super::drives::MAX_GRID_SAMPLES as f64,
+        unit: "",
+    },
+    Cap {
+        name: "MAX_GAIT_STEPS",
+        what: "steps of a parallelogram gait",
+        max: crate::parallelogram::gait::MAX_GAIT_STEPS as f64,
+        unit: "",
+    },
+    Cap {
+        name: "MAX_GAIT_SAMPLES",
+        what: "samples of a parallelogram gait",
+        max: crate::parallelogram::gait::MAX_GAIT_SAMPLES as f64,
+        unit: "",
+    },
+    Cap {
+        name: "MAX_TURN_SAMPLES",
+        what: "samples of a parallelogram turn",
+        max: crate::parallelogram::turn::MAX_TURN_SAMPLES as f64,
+        unit: "",
+    },
+    Cap {
+        name: "MAX_TURN_LENGTH_M",
+        what: "track, sole width, pad radius, |base height| and lift of a parallelogram turn",
+        max: crate::parallelogram::turn::MAX_TURN_LENGTH_M,
+        unit: "m",
+    },
+    Cap {
+        name: "MAX_YAW_INERTIA_KG_M2",
+        what: "given yaw inertia of a parallelogram turn",
+        max: crate::parallelogram::turn::MAX_YAW_INERTIA_KG_M2,
+        unit: "kg·m²",
+    },
+    Cap {
+        name: "MAX_OUTPUT_VALUES",
+        what: "numbers in one reply (samples × fields; about 40 MB of JSON)",
+        max: MAX_OUTPUT_VALUES as f64,
+        unit: "",
+    },
+    Cap { name: "MAX_GRAVITY_MPS2", what: "gravity", max: MAX_GRAVITY_MPS2, unit: "m/s²" },
+    Cap { name: "MAX_FRICTION_COEFFICIENT", what: "a friction coefficient", max: MAX_FRICTION_COEFFICIENT, unit: "" },
+    Cap { name: "MAX_SAMPLE_PERIOD_S", what: "a sample period", max: MAX_SAMPLE_PERIOD_S, unit: "s" },
+];
+
+impl Cap {
+    /// The spec's line for it: `samples of a gait plan: ≤ 60,000`.
+    pub fn line(&self) -> String {
+        let unit = if self.unit.is_empty() { String::new() } else { format!(" {}", self.unit) };
+        format!("{}: ≤ {}{unit}", self.what, grouped(self.max))
+    }
+}
+
+/// `60000` as `60,000`, `1e6` as `1,000,000`, `0.5` as `0.5`.
+fn grouped(v: f64) -> String {
+    if v.fract() != 0.0 || v.abs() >= 1e15 {
+        return format!("{v}");
+    }
+    let digits = format!("{}", v.abs() as u64);
+    let mut out = String::new();
+    for (i, c) in digits.chars().enumerate() {
+        if i > 0 && (digits.len() - i) % 3 == 0 {
+            out.push(',');
+        }
+        out.push(c);
+    }
+    out
+}
 
 /// A physical input's allowed range, for a 422 that states it.
 #[derive(Debug, Clone, Copy)]
@@ -290,6 +469,52 @@ mod tests {
     use super::*;
     use crate::kinematics::com_ik::{CcgdConfig, NewtonConfig};
     use crate::model::presets::preset;
+
+    /// Algorithm constants named `MAX_…` that bound no request: iteration
+    /// counts of a bisection, and how many violations a message lists.
+    const NOT_REQUEST_CAPS: &[&str] = &["MAX_DOUBLINGS", "MAX_BISECTIONS", "MAX_REPORTED_VIOLATIONS"];
+
+    /// Every `pub const MAX_…` of the crate, wherever it is enforced, is in
+    /// [`CAPS`] (so in the spec's limits), with the value the code holds.
+    #[test]
+    fn every_cap_of_the_crate_is_in_the_table() {
+        fn walk(dir: &std::path::Path, out: &mut Vec<(String, String)>) {
+            for entry in std::fs::read_dir(dir).unwrap() {
+                let path = entry.unwrap().path();
+                if path.is_dir() {
+                    walk(&path, out);
+                } else if path.extension().is_some_and(|e| e == "rs") {
+                    for line in std::fs::read_to_string(&path).unwrap().lines() {
+                        if let Some(rest) = line.trim_start().strip_prefix("pub const MAX_") {
+                            let name = format!("MAX_{}", rest.split(':').next().unwrap().trim());
+                            out.push((name, path.display().to_string()));
+                        }
+                    }
+                }
+            }
+        }
+        let mut found = Vec::new();
+        walk(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src"), &mut found);
+        assert!(found.len() > 30, "the scan found only {} caps", found.len());
+        let missing: Vec<_> = found
+            .iter()
+            .filter(|(name, _)| !NOT_REQUEST_CAPS.contains(&name.as_str()) && !CAPS.iter().any(|c| c.name == name))
+            .collect();
+        assert!(missing.is_empty(), "caps missing from limits::CAPS (and so from the spec): {missing:?}");
+        let mut names: Vec<_> = CAPS.iter().map(|c| c.name).collect();
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), CAPS.len(), "a cap is listed twice");
+        let plan = CAPS.iter().find(|c| c.name == "MAX_PLAN_SAMPLES").unwrap();
+        assert_eq!(plan.line(), "samples of a gait plan: ≤ 60,000");
+        assert_eq!(CAPS.iter().find(|c| c.name == "MAX_SAMPLE_PERIOD_S").unwrap().line(), "a sample period: ≤ 1 s");
+        let work = CAPS.iter().find(|c| c.name == "MAX_COM_IK_WORK").unwrap();
+        assert!(
+            work.what.ends_with(&format!("+ {COM_IK_LEG_LINKS})")),
+            "the text restates COM_IK_LEG_LINKS: {}",
+            work.what
+        );
+    }
 
     /// The documented fits: Newton's defaults at the plan cap on both
     /// presets, CCGD's defaults on 20,000 samples; and the pointers and

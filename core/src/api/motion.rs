@@ -5,6 +5,7 @@
 use super::Ctx;
 use super::cancel::{Cancel, Cancelled};
 use super::gait::{ComIkIn, ComIkMethodIn, GaitPlanRequest, ik_problem, per_sample_reply, solve_request};
+use super::limits::MAX_TRAJECTORY_SAMPLES;
 use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
 use super::memory::Work;
 use super::model::RobotRef;
@@ -60,9 +61,6 @@ pub struct JointTrajectoryIn {
     #[serde(default)]
     pub support: Option<Vec<SupportIn>>,
 }
-
-/// Most samples in an explicit trajectory (100 s at 1 kHz).
-pub const MAX_TRAJECTORY_SAMPLES: usize = 100_000;
 
 /// A sole within this of the lowest one counts as on the ground when the
 /// support is inferred \[m\]: a millimetre, well above round-off and well

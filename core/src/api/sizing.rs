@@ -653,10 +653,10 @@ fn given(l: &JointLoadsIn) -> Result<Given, Problem> {
     if let Some(k) = (1..nj).find(|&k| l.joints[..k].contains(&l.joints[k])) {
         return Err(Problem::invalid(format!("/loads/joints/{k}"), format!("'{}' is named twice", l.joints[k])));
     }
-    if n == 0 || n > super::motion::MAX_TRAJECTORY_SAMPLES {
+    if n == 0 || n > super::limits::MAX_TRAJECTORY_SAMPLES {
         return Err(Problem::invalid(
             "/loads/effort",
-            format!("{n} samples; give 1 to {}", super::motion::MAX_TRAJECTORY_SAMPLES),
+            format!("{n} samples; give 1 to {}", super::limits::MAX_TRAJECTORY_SAMPLES),
         ));
     }
     let flatten = |field: &str, rows: Option<&Vec<Vec<f64>>>| -> Result<Vec<f64>, Problem> {

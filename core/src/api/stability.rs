@@ -5,6 +5,7 @@ use super::Ctx;
 use super::cancel::{Cancelled, cancelled};
 use super::gait::{GaitPlanRequest, per_sample_reply, solve_request};
 use super::limits::{self, MAX_OUTPUT_VALUES, output_values};
+use super::limits::{MAX_POLYGONS, MAX_SERIES_SAMPLES, MAX_VERTICES};
 use super::memory::Work;
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
@@ -13,13 +14,6 @@ use crate::stability::polygon::{GEOMETRY_TOLERANCE, convex_hull, signed_area};
 use crate::stability::zmp_check::{SeriesCheck, check_series};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
-
-/// Most samples in one series.
-pub const MAX_SERIES_SAMPLES: usize = 1_000_000;
-/// Most polygons in one request, and vertices in one polygon.
-pub const MAX_POLYGONS: usize = 10_000;
-/// Most vertices in one polygon.
-pub const MAX_VERTICES: usize = 256;
 
 /// What a series of points is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
