@@ -1,5 +1,6 @@
-//! The request-body extractor: JSON only, size-limited, and every rejection
-//! an RFC 9457 problem instead of axum's plain-text bodies.
+//! The request-body extractors: JSON (or, for the one CSV upload, CSV),
+//! size-limited, and every rejection an RFC 9457 problem instead of axum's
+//! plain-text bodies.
 
 use crate::problem_response;
 use axum::body::Bytes;
@@ -14,33 +15,44 @@ use std::time::Duration;
 /// bundle report the same errors.
 pub struct JsonBody(pub Bytes);
 
+/// A request body that declared itself as CSV (`text/csv`), as raw bytes;
+/// parsed by `gaitlab_core::api` like a JSON body.
+pub struct CsvBody(pub Bytes);
+
 /// `application/json`, or any `application/*+json`, with any parameters.
-fn is_json(content_type: &str) -> bool {
-    let essence = content_type.split(';').next().unwrap_or("").trim().to_ascii_lowercase();
+fn is_json(essence: &str) -> bool {
     essence == "application/json" || (essence.starts_with("application/") && essence.ends_with("+json"))
 }
 
-impl JsonBody {
-    /// The 415 problem unless the headers declare JSON.
-    pub fn check(headers: &axum::http::HeaderMap) -> Result<(), Response> {
-        let content_type = headers.get(header::CONTENT_TYPE).and_then(|v| v.to_str().ok()).unwrap_or("");
-        if is_json(content_type) {
-            return Ok(());
-        }
-        let got = if content_type.is_empty() { "no Content-Type".to_string() } else { format!("'{content_type}'") };
-        Err(problem_response(Problem::new(
-            ProblemKind::UnsupportedMediaType,
-            format!("the body must be sent as Content-Type: application/json; got {got}"),
-        )))
+/// The 415 problem unless the headers declare a media type `accepts`
+/// takes (its essence, lower case); `wanted` names it for the message.
+fn check_media(headers: &axum::http::HeaderMap, accepts: fn(&str) -> bool, wanted: &str) -> Result<(), Response> {
+    let content_type = headers.get(header::CONTENT_TYPE).and_then(|v| v.to_str().ok()).unwrap_or("");
+    if accepts(&content_type.split(';').next().unwrap_or("").trim().to_ascii_lowercase()) {
+        return Ok(());
     }
+    let got = if content_type.is_empty() { "no Content-Type".to_string() } else { format!("'{content_type}'") };
+    Err(problem_response(Problem::new(
+        ProblemKind::UnsupportedMediaType,
+        format!("the body must be sent as Content-Type: {wanted}; got {got}"),
+    )))
 }
 
 impl<S: Send + Sync> FromRequest<S> for JsonBody {
     type Rejection = Response;
 
     async fn from_request(req: Request, state: &S) -> Result<Self, Response> {
-        JsonBody::check(req.headers())?;
+        check_media(req.headers(), is_json, "application/json")?;
         RawBody::from_request(req, state).await.map(|b| JsonBody(b.0))
+    }
+}
+
+impl<S: Send + Sync> FromRequest<S> for CsvBody {
+    type Rejection = Response;
+
+    async fn from_request(req: Request, state: &S) -> Result<Self, Response> {
+        check_media(req.headers(), |essence| essence == "text/csv", "text/csv")?;
+        RawBody::from_request(req, state).await.map(|b| CsvBody(b.0))
     }
 }
 

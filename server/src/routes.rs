@@ -3,13 +3,12 @@
 //! The handlers exist for their OpenAPI annotations (request and response
 //! types); `tests/tests/operations.rs` holds them and the table together.
 
-use crate::extract::{JsonBody, RawBody};
+use crate::extract::{CsvBody, JsonBody};
 use crate::solver::Solver;
 use crate::{problem_response, reply_response};
 use axum::body::Bytes;
 use axum::extract::rejection::PathRejection;
 use axum::extract::{Path, RawQuery, State};
-use axum::http::{HeaderMap, header};
 use axum::response::Response;
 use gaitlab_core::api::{self, Health, RobotList, model::RobotModel};
 use utoipa_axum::{router::OpenApiRouter, routes};
@@ -24,9 +23,11 @@ pub fn router(solver: Solver) -> OpenApiRouter {
         .routes(routes!(forward_kinematics))
         .routes(routes!(com_ik))
         .routes(routes!(gait_plan))
+        .routes(routes!(gait_plan_csv))
         .routes(routes!(zmp_check))
         .routes(routes!(multibody_zmp))
         .routes(routes!(ft_zmp))
+        .routes(routes!(ft_zmp_csv))
         .routes(routes!(static_check))
         .routes(routes!(push_test))
         .routes(routes!(inverse_dynamics))
@@ -140,41 +141,49 @@ async fn multibody_zmp(State(solver): State<Solver>, JsonBody(body): JsonBody) -
 }
 
 /// Each foot's centre of pressure and the combined ZMP from 6-axis
-/// force/torque readings (Şanlıtürk & Kocabaş 2024 eqs 15–16 generalised to any sensor
-/// frame), with the friction-cone check when `mu` is given. Send JSON, or
-/// CSV (`Content-Type: text/csv`, one row per sample, columns `t_s`,
-/// `left_fx_n … left_mz_nm`, `right_fx_n … right_mz_nm`, optional
-/// `left_x_m, left_y_m, left_yaw_rad`…) with the set-up in the query string.
+/// force/torque readings.
+///
+/// Şanlıtürk & Kocabaş 2024 eqs 15–16, generalised to any sensor frame,
+/// with the friction-cone check when `mu` is given. The same computation
+/// reads CSV files at `POST /v1/stability/ft-zmp/csv`.
 #[utoipa::path(
     post,
     path = "/v1/stability/ft-zmp",
     tag = "stability",
-    params(api::FtCsvQuery),
-    request_body(content((api::FtZmpRequest = "application/json"), (String = "text/csv"))),
+    request_body(content = api::FtZmpRequest, content_type = "application/json"),
     responses((status = 200, description = "CoPs, the ZMP and friction per sample", body = api::FtZmpResponse))
 )]
-async fn ft_zmp(
-    State(solver): State<Solver>,
-    headers: HeaderMap,
-    RawQuery(query): RawQuery,
-    RawBody(body): RawBody,
-) -> Response {
-    let content_type = headers.get(header::CONTENT_TYPE).and_then(|v| v.to_str().ok()).unwrap_or("");
-    let query = query.unwrap_or_default();
-    if content_type.split(';').next().unwrap_or("").trim().eq_ignore_ascii_case("text/csv") {
-        return solve(&solver, "ft_zmp_csv", body, query).await;
-    }
-    if !query.is_empty() {
-        // The query string sets up a CSV upload only; a JSON body carries its own set-up.
-        return problem_response(api::Problem::invalid(
-            "",
-            "the query string applies to a text/csv body only; a JSON body carries its set-up in `setup`",
-        ));
-    }
-    match JsonBody::check(&headers) {
-        Ok(()) => solve(&solver, "ft_zmp", body, query).await,
-        Err(r) => r,
-    }
+async fn ft_zmp(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solve(&solver, "ft_zmp", body, String::new()).await
+}
+
+/// Three samples of both feet's readings, the weight shifting to the left
+/// foot: the CSV upload's example.
+const FT_CSV_EXAMPLE: &str = "t_s,left_fx_n,left_fy_n,left_fz_n,left_mx_nm,left_my_nm,left_mz_nm,\
+                              right_fx_n,right_fy_n,right_fz_n,right_mx_nm,right_my_nm,right_mz_nm\n\
+                              0,0,0,100,1,-2,0,0,0,100,-1,-2,0\n\
+                              0.005,0,0,150,1.5,-3,0,0,0,50,-0.5,-1,0\n\
+                              0.01,0,0,200,2,-4,0,0,0,0,0,0,0\n";
+
+/// The F/T ZMP of a CSV file of readings, its set-up in the query string.
+///
+/// RFC 4180 CSV (quoted fields, a byte-order mark and CRLF line ends
+/// work): a header line of column names, then one row per sample. Columns,
+/// in any order, each once: `t_s` (optional; its first step sets dt),
+/// `left_fx_n … left_mz_nm` and `right_fx_n … right_mz_nm` (a foot without
+/// its six columns is unloaded), and optionally `left_x_m, left_y_m,
+/// left_yaw_rad` (and right) for sole poses that change per sample. Blank
+/// lines and lines starting with `#` are skipped. Errors name the CSV line.
+#[utoipa::path(
+    post,
+    path = "/v1/stability/ft-zmp/csv",
+    tag = "stability",
+    params(api::FtCsvQuery),
+    request_body(content = String, content_type = "text/csv", example = json!(FT_CSV_EXAMPLE)),
+    responses((status = 200, description = "CoPs, the ZMP and friction per sample", body = api::FtZmpResponse))
+)]
+async fn ft_zmp_csv(State(solver): State<Solver>, RawQuery(query): RawQuery, CsvBody(body): CsvBody) -> Response {
+    solve(&solver, "ft_zmp_csv", body, query.unwrap_or_default()).await
 }
 
 /// Static stability of a pose (or a CoG over a support polygon) on a slope:
@@ -328,25 +337,35 @@ async fn parallelogram_turn(State(solver): State<Solver>, JsonBody(body): JsonBo
     solve(&solver, "parallelogram_turn", body, String::new()).await
 }
 
-/// True when the client asks for CSV (`Accept: text/csv`).
-fn wants_csv(headers: &HeaderMap) -> bool {
-    headers.get_all(header::ACCEPT).iter().filter_map(|v| v.to_str().ok()).any(|v| v.contains("text/csv"))
-}
-
 /// Plans a gait: footsteps or walk parameters in; CoM, ZMP, capture point
-/// and feet per sample out, with diagnostics. `Accept: text/csv` returns
-/// one row per sample with unit-suffixed column names instead.
+/// and feet per sample out, with diagnostics.
+///
+/// The same plan as a CSV file is `POST /v1/gait/plan/csv`.
 #[utoipa::path(
     post,
     path = "/v1/gait/plan",
     tag = "gait",
     request_body(content = api::GaitPlanRequest, content_type = "application/json"),
-    responses((status = 200, description = "The walking pattern (JSON), or one CSV row per sample with `Accept: text/csv`",
-        content((api::GaitPlanResponse = "application/json"), (String = "text/csv"))))
+    responses((status = 200, description = "The walking pattern", body = api::GaitPlanResponse))
 )]
-async fn gait_plan(State(solver): State<Solver>, headers: HeaderMap, JsonBody(body): JsonBody) -> Response {
-    let name = if wants_csv(&headers) { "gait_plan_csv" } else { "gait_plan" };
-    solve(&solver, name, body, String::new()).await
+async fn gait_plan(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solve(&solver, "gait_plan", body, String::new()).await
+}
+
+/// A gait plan as CSV: one row per sample, unit-suffixed column names.
+///
+/// The request is `POST /v1/gait/plan`'s; the reply holds its per-sample
+/// series (CoM, ZMP, capture point, feet, and joints when planned) as
+/// `text/csv` with a header line.
+#[utoipa::path(
+    post,
+    path = "/v1/gait/plan/csv",
+    tag = "gait",
+    request_body(content = api::GaitPlanRequest, content_type = "application/json"),
+    responses((status = 200, description = "One CSV row per sample", content_type = "text/csv", body = String))
+)]
+async fn gait_plan_csv(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solve(&solver, "gait_plan_csv", body, String::new()).await
 }
 
 /// The table's operation `name` (a bug if it has none: the operation

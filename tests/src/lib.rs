@@ -258,16 +258,6 @@ impl TestServer {
         let (status, _, text) = match (op.method, op.media) {
             (api::Method::Get, _) => self.send("GET", &path, None, Vec::new()),
             (_, api::Media::CsvRequest) => self.send(method, &path, Some("text/csv"), body),
-            (_, api::Media::CsvReply) => {
-                let (status, headers, text) = self.send_with_headers_and(
-                    method,
-                    &path,
-                    &[("content-type", "application/json"), ("accept", "text/csv")],
-                    body,
-                );
-                let ct = headers.into_iter().find(|(k, _)| k == "content-type").map(|(_, v)| v).unwrap_or_default();
-                (status, ct, text)
-            }
             _ => self.send(method, &path, Some("application/json"), body),
         };
         Answer { status, body: body_value(&text) }

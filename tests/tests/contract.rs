@@ -39,8 +39,14 @@ fn committed_openapi_json_equals_the_generated_spec() {
     );
 }
 
-/// The example request of an operation: the request body schema's
-/// example (POST) or the path parameters' examples (GET).
+/// A CSV request's example body: the example of its `text/csv` body.
+fn csv_example(op: &Value) -> Option<String> {
+    op["requestBody"]["content"]["text/csv"]["example"].as_str().map(str::to_string)
+}
+
+/// The example request of a JSON operation: the request body schema's
+/// example (POST) or the path parameters' examples (GET); no body for a
+/// CSV upload ([`csv_example`]).
 fn example_request(spec: &Value, path: &str, op: &Value) -> (String, Option<Value>) {
     let mut url = path.to_string();
     for p in op["parameters"].as_array().into_iter().flatten().filter(|p| p["in"] == "path") {
@@ -48,7 +54,7 @@ fn example_request(spec: &Value, path: &str, op: &Value) -> (String, Option<Valu
         let example = p["example"].as_str().unwrap_or_else(|| panic!("{path}: parameter {name} has no example"));
         url = url.replace(&format!("{{{name}}}"), example);
     }
-    let body = op.get("requestBody").map(|rb| {
+    let body = op.get("requestBody").filter(|_| csv_example(op).is_none()).map(|rb| {
         let schema = &rb["content"]["application/json"]["schema"];
         let name = schema["$ref"].as_str().and_then(|r| r.rsplit('/').next()).expect("request bodies are $refs");
         let example = &spec["components"]["schemas"][name]["example"];
@@ -72,18 +78,36 @@ fn every_example_in_the_spec_succeeds_and_matches_its_response_schema() {
     for (path, item) in spec["paths"].as_object().expect("paths") {
         for (method, op) in item.as_object().expect("path item") {
             let (url, body) = example_request(&spec, path, op);
-            let (status, ct, text) = match &body {
-                Some(b) => {
+            let (status, ct, text) = match (&body, csv_example(op)) {
+                (_, Some(csv)) => server.send("POST", &url, Some("text/csv"), csv.into_bytes()),
+                (Some(b), _) => {
                     server.send(&method.to_uppercase(), &url, Some("application/json"), serde_json::to_vec(b).unwrap())
                 }
-                None => server.send(&method.to_uppercase(), &url, None, Vec::new()),
+                (None, _) => server.send(&method.to_uppercase(), &url, None, Vec::new()),
             };
             assert_eq!(status, 200, "{method} {url}: {text}");
+            checked += 1;
+            if op["responses"]["200"]["content"]["text/csv"].is_object() {
+                // A CSV reply: a header of names, then rows of as many
+                // cells, each starting with its time.
+                assert_eq!(ct, "text/csv; charset=utf-8", "{method} {url}");
+                let mut rows = text.lines();
+                let header: Vec<&str> = rows.next().unwrap_or_default().split(',').collect();
+                assert!(header.len() > 5 && header[0] == "t_s", "{method} {url}: header {header:?}");
+                let mut n = 0;
+                for row in rows {
+                    let cells: Vec<&str> = row.split(',').collect();
+                    assert_eq!(cells.len(), header.len(), "{method} {url}: {row}");
+                    assert!(cells[0].parse::<f64>().is_ok_and(f64::is_finite), "{method} {url}: {row}");
+                    n += 1;
+                }
+                assert!(n > 100, "{method} {url}: {n} rows");
+                continue;
+            }
             assert_eq!(ct, "application/json", "{method} {url}");
             let response: Value = serde_json::from_str(&text).expect("JSON");
             let schema = &op["responses"]["200"]["content"]["application/json"]["schema"];
             assert_valid(&spec, schema, &response, &format!("{method} {url}"));
-            checked += 1;
         }
     }
     let operations: usize = spec["paths"].as_object().unwrap().values().map(|i| i.as_object().unwrap().len()).sum();

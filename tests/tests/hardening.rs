@@ -576,7 +576,11 @@ fn f07_every_error_body_is_a_problem() {
         ("a path that is not UTF-8", server.get("/v1/robots/%ff"), 404),
         ("a missing file under /docs", server.get("/docs/nothing.js"), 404),
         ("a GET on a POST route", server.get("/v1/gait/plan"), 405),
-        ("a CSV over the body limit", server.post_raw("/v1/stability/ft-zmp", "text/csv", &vec![b'0'; 3 << 20]), 413),
+        (
+            "a CSV over the body limit",
+            server.post_raw("/v1/stability/ft-zmp/csv", "text/csv", &vec![b'0'; 3 << 20]),
+            413,
+        ),
         ("a 10 kB URI", server.get(&format!("/v1/robots/{}", "a".repeat(10_000))), 414),
     ] {
         a.problem(status, what);
@@ -633,12 +637,6 @@ fn f08_to_f10_shape_errors_are_422_at_the_field() {
             "/v1/stability/multibody-zmp",
             json!({"plan": {"robot": {"preset": "forrest"}, "walk": {"steps": 2, "step_length_m": 0.2, "step_width_m": 0.24, "single_support_s": 0.8, "double_support_s": 0.2}, "com_height_m": 0.7}, "gravity_mps2": 1e308}),
             "/gravity_mps2",
-        ),
-        (
-            "a query string on a JSON F/T upload",
-            "/v1/stability/ft-zmp?threshold_n=abc",
-            json!({"readings": [{"left": {"force_n": [0, 0, 100], "torque_nm": [0, -2, 0]}}]}),
-            "",
         ),
     ] {
         let a = server.post(path, &body);

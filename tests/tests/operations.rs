@@ -64,7 +64,7 @@ fn every_operation_has_its_route_export_protocol_entry_rejection_case_and_exampl
                 None => missing.push(format!("{id} ({method} {path}): in the spec, not in core::api::OPERATIONS")),
                 Some(o) => {
                     let m = if o.method == Method::Get { "get" } else { "post" };
-                    if (o.path, m, o.media) != (path.as_str(), method.as_str(), Media::Json) {
+                    if (o.path, m) != (path.as_str(), method.as_str()) {
                         missing.push(format!("{id}: the spec has {method} {path}, the table {m} {}", o.path));
                     }
                 }
@@ -72,15 +72,20 @@ fn every_operation_has_its_route_export_protocol_entry_rejection_case_and_exampl
         }
     }
     for o in OPERATIONS {
-        let base = OPERATIONS.iter().find(|b| b.path == o.path && b.media == Media::Json).unwrap();
         let spec_op = &spec["paths"][o.path][if o.method == Method::Get { "get" } else { "post" }];
-        let csv_in_spec = match o.media {
-            Media::Json => in_spec.iter().any(|id| id == o.name),
-            Media::CsvReply => !spec_op["responses"]["200"]["content"]["text/csv"].is_null(),
-            Media::CsvRequest => !spec_op["requestBody"]["content"]["text/csv"].is_null(),
+        // Each operation is one media type in and one out, as the table says.
+        let (request, reply) = match o.media {
+            Media::Json => ("application/json", "application/json"),
+            Media::CsvReply => ("application/json", "text/csv"),
+            Media::CsvRequest => ("text/csv", "application/json"),
         };
-        if !csv_in_spec {
-            missing.push(format!("{}: not in the spec (as a {:?} form of {})", o.name, o.media, base.name));
+        let media = |content: &Value| content.as_object().map(|c| c.keys().cloned().collect::<Vec<_>>());
+        let request_ok =
+            o.method == Method::Get || media(&spec_op["requestBody"]["content"]) == Some(vec![request.into()]);
+        if !in_spec.iter().any(|id| id == o.name) {
+            missing.push(format!("{}: not in the spec", o.name));
+        } else if !request_ok || media(&spec_op["responses"]["200"]["content"]) != Some(vec![reply.into()]) {
+            missing.push(format!("{}: the spec's media are not {request} in, {reply} out", o.name));
         }
     }
 

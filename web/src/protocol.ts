@@ -65,7 +65,7 @@ export interface Operations {
    * transferred columns and its JSON text (see `gait/columns.ts`).
    */
   gait_plan: { arg: GaitPlanRequest; body: PlannedGait };
-  /** `POST /v1/gait/plan` with `Accept: text/csv`: the CSV text. */
+  /** `POST /v1/gait/plan/csv`: the plan as CSV text. */
   gait_plan_csv: { arg: GaitPlanRequest; body: string };
   /** `POST /v1/stability/zmp-check`: margins of given points, or of a plan's implied ZMP and capture point. */
   zmp_check: { arg: ZmpCheckRequest; body: ZmpCheckResponse };
@@ -73,7 +73,7 @@ export interface Operations {
   multibody_zmp: { arg: MultibodyZmpRequest; body: MultibodyZmpResponse };
   /** `POST /v1/stability/ft-zmp` (JSON): CoPs, ZMP and friction from F/T readings. */
   ft_zmp: { arg: FtZmpRequest; body: FtZmpResponse };
-  /** `POST /v1/stability/ft-zmp` with a CSV body: the CSV text, and the query string's parameters. */
+  /** `POST /v1/stability/ft-zmp/csv`: the CSV text, and the query string's parameters. */
   ft_zmp_csv: { arg: { csv: string; query: FtCsvQuery }; body: FtZmpResponse };
   /** `POST /v1/stability/static`: a pose (or a CoG over a polygon) on a slope. */
   static_check: { arg: StaticRequest; body: StaticResponse };

@@ -497,15 +497,13 @@ fn write_input(dir: &Path, stem: &str, op: &Op, input: &Input) -> PathBuf {
 /// How to send a written input to a running server.
 fn curl(op: &Op, body: &Path, input: &Input) -> String {
     let query = input.query_string().map(|q| format!("?{q}")).unwrap_or_default();
-    let ct = if op.header.starts_with("accept") {
-        format!("-H '{JSON_CT}' -H '{}'", op.header)
-    } else {
-        format!("-H '{}'", op.header)
-    };
-    format!("curl -s -X POST 'http://127.0.0.1:8080{}{query}' {ct} --data-binary @{}", op.path, body.display())
+    format!(
+        "curl -s -X POST 'http://127.0.0.1:8080{}{query}' -H '{}' --data-binary @{}",
+        op.path,
+        op.header,
+        body.display()
+    )
 }
-
-const JSON_CT: &str = "content-type: application/json";
 
 fn replay_command(op: &Op, seed: u64, case: u64) -> String {
     format!("cargo run --release -p gaitlab-core --example fuzz_api -- --op {} --seed {seed} --case {case}", op.name)

@@ -52,7 +52,7 @@ pub struct Op {
     pub name: &'static str,
     /// Its HTTP path.
     pub path: &'static str,
-    /// Extra `curl` header for the route (`accept` for the CSV plan).
+    /// The `curl` header for the route's body.
     pub header: &'static str,
     pub kind: Kind,
 }
@@ -76,8 +76,7 @@ pub static OPS: LazyLock<Vec<Op>> = LazyLock::new(|| {
             name: o.name,
             path: o.path,
             header: match o.media {
-                Media::Json => "content-type: application/json",
-                Media::CsvReply => "accept: text/csv",
+                Media::Json | Media::CsvReply => "content-type: application/json",
                 Media::CsvRequest => "content-type: text/csv",
             },
             kind: match o.media {

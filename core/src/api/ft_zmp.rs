@@ -368,41 +368,37 @@ pub struct FtCsvQuery {
 const WRENCH_COLUMNS: [&str; 6] = ["fx_n", "fy_n", "fz_n", "mx_nm", "my_nm", "mz_nm"];
 const POSE_COLUMNS: [&str; 3] = ["x_m", "y_m", "yaw_rad"];
 
-/// Computes CoPs and the ZMP from CSV: a header line, then one row per
-/// sample. Columns (any order, names as below, each once; unknown ones are an error):
-/// `t_s` (optional; its first step sets dt), `left_fx_n … left_mz_nm` and
-/// `right_fx_n … right_mz_nm` (a foot without its six columns is unloaded),
-/// and optionally `left_x_m, left_y_m, left_yaw_rad` (and right) for sole
-/// poses that change per sample. Lines starting with `#` are skipped.
+/// Computes CoPs and the ZMP from CSV (RFC 4180, read by the `csv` crate:
+/// quoted fields, a leading byte-order mark and CRLF line ends work): a
+/// header line, then one row per sample. Columns (any order, names as
+/// below, each once; unknown ones are an error): `t_s` (optional; its first
+/// step sets dt), `left_fx_n … left_mz_nm` and `right_fx_n … right_mz_nm`
+/// (a foot without its six columns is unloaded), and optionally `left_x_m,
+/// left_y_m, left_yaw_rad` (and right) for sole poses that change per
+/// sample. Blank lines and lines starting with `#` are skipped.
 pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpResponse, Problem> {
-    let csv_error =
-        |line: usize, msg: String| Problem::field(ProblemKind::InvalidRequest, "", format!("CSV line {line}: {msg}"));
-    let mut lines = csv.lines().enumerate().filter(|(_, l)| !l.trim().is_empty() && !l.trim_start().starts_with('#'));
-    let Some((header_line, header)) = lines.next() else {
-        return Err(csv_error(1, "the CSV is empty; it needs a header line of column names".into()));
+    // Errors name the line of the record's first byte (a record's
+    // position is where its read began: before the blank lines it skipped).
+    let csv_error = |at: Option<&csv::Position>, msg: String| {
+        let start = at.map_or(0, |p| p.byte() as usize).min(csv.len());
+        let skipped = csv.as_bytes()[start..].iter().take_while(|b| matches!(b, b'\r' | b'\n')).count();
+        let line = 1 + csv.as_bytes()[..start + skipped].iter().filter(|&&b| b == b'\n').count();
+        Problem::field(ProblemKind::InvalidRequest, "", format!("CSV line {line}: {msg}"))
     };
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let known = |name: &str| {
-        name == "t_s"
-            || ["left_", "right_"].iter().any(|p| {
-                name.strip_prefix(p).is_some_and(|rest| WRENCH_COLUMNS.contains(&rest) || POSE_COLUMNS.contains(&rest))
-            })
+    let mut reader =
+        csv::ReaderBuilder::new().has_headers(false).flexible(true).trim(csv::Trim::All).from_reader(csv.as_bytes());
+    // Comment lines are records whose first field starts with `#` (the
+    // crate's own comment option loses count of the lines they take).
+    let comment = |r: &csv::StringRecord| r.get(0).is_some_and(|f| f.starts_with('#'));
+    let mut rows = reader
+        .records()
+        .filter(|r| !r.as_ref().is_ok_and(comment))
+        .map(|r| r.map_err(|e| csv_error(e.position(), format!("not CSV: {e}"))));
+    let Some(header) = rows.next().transpose()? else {
+        return Err(csv_error(None, "the CSV is empty; it needs a header line of column names".into()));
     };
-    if let Some((i, twice)) = names.iter().enumerate().find(|(i, n)| names[..*i].contains(n)) {
-        let first = names.iter().position(|n| n == twice).unwrap_or(i) + 1;
-        return Err(csv_error(
-            header_line + 1,
-            format!("column '{twice}' appears twice (columns {first} and {}); give each column once", i + 1),
-        ));
-    }
-    if let Some(bad) = names.iter().find(|n| !known(n)) {
-        return Err(csv_error(
-            header_line + 1,
-            format!(
-                "unknown column '{bad}'; columns are t_s, left_/right_ + fx_n fy_n fz_n mx_nm my_nm mz_nm, and optionally x_m y_m yaw_rad"
-            ),
-        ));
-    }
+    let header_line = header.position();
+    let names: Vec<&str> = header.iter().collect();
     let col = |name: String| names.iter().position(|n| *n == name);
     let wrench_cols = |side: &str| -> Result<Option<[usize; 6]>, Problem> {
         let found: Vec<Option<usize>> = WRENCH_COLUMNS.iter().map(|c| col(format!("{side}_{c}"))).collect();
@@ -410,7 +406,7 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpRespo
             0 => Ok(None),
             6 => Ok(Some([0, 1, 2, 3, 4, 5].map(|i| found[i].unwrap_or(0)))),
             _ => Err(csv_error(
-                header_line + 1,
+                header_line,
                 format!("the {side} foot needs all six columns {side}_fx_n … {side}_mz_nm, or none"),
             )),
         }
@@ -437,20 +433,22 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpRespo
     let soles = [iso(&setup.left_sole, "/left_x_m")?, iso(&setup.right_sole, "/right_x_m")?];
     let mut readings = Vec::new();
     let mut times = Vec::new();
-    for (i, line) in lines {
+    for row in rows {
         ctx.cancel.check()?;
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
+        let cells = row?;
+        let line = cells.position();
         if cells.len() != names.len() {
-            return Err(csv_error(i + 1, format!("{} values for {} columns", cells.len(), names.len())));
+            return Err(csv_error(line, format!("{} values for {} columns", cells.len(), names.len())));
         }
-        let value =
-            |c: usize| -> Result<f64, Problem> {
-                cells[c].parse::<f64>().ok().filter(|v| v.is_finite()).ok_or_else(|| {
-                    csv_error(i + 1, format!("column {}: '{}' is not a finite number", names[c], cells[c]))
-                })
-            };
+        let value = |c: usize| -> Result<f64, Problem> {
+            let cell = &cells[c];
+            cell.parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| csv_error(line, format!("column {}: '{cell}' is not a finite number", names[c])))
+        };
         if readings.len() == MAX_FT_SAMPLES {
-            return Err(csv_error(i + 1, format!("more than {MAX_FT_SAMPLES} samples")));
+            return Err(csv_error(line, format!("more than {MAX_FT_SAMPLES} samples")));
         }
         let mut pair = [
             FootReading { sole_in_world: soles[0], wrench: zero() },
@@ -481,13 +479,13 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpRespo
         readings.push(pair);
     }
     if readings.is_empty() {
-        return Err(csv_error(header_line + 1, "no data rows after the header".into()));
+        return Err(csv_error(header_line, "no data rows after the header".into()));
     }
     let mut setup = setup;
     if times.len() >= 2 {
         let dt = times[1] - times[0];
         if dt <= 0.0 || times.windows(2).any(|w| w[1] <= w[0]) {
-            return Err(csv_error(header_line + 2, "t_s must increase from row to row".into()));
+            return Err(csv_error(header_line, "t_s must increase from row to row".into()));
         }
         setup.dt_s = dt;
     }
@@ -497,4 +495,48 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpRespo
         out.t_s = times;
     }
     Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const PLAIN: &str = "t_s,left_fx_n,left_fy_n,left_fz_n,left_mx_nm,left_my_nm,left_mz_nm\n\
+                         0,0,0,100,0,-2,0\n\
+                         0.01,0,0,100,1,-4,0\n";
+
+    fn zmp(csv: &str) -> Result<FtZmpResponse, Problem> {
+        ft_zmp_csv(csv, &FtCsvQuery::default(), &Ctx::detached())
+    }
+
+    /// What spreadsheets write: a UTF-8 byte-order mark, quoted column
+    /// names, CRLF line ends, a blank line and a comment. Same numbers
+    /// as the plain file, to the bit: only the parsing differs.
+    #[test]
+    fn a_spreadsheets_csv_reads_as_the_plain_one() {
+        let plain = zmp(PLAIN).unwrap();
+        // CoP x = -my / fz: 2 cm and 4 cm ahead of the sensor; y = mx / fz.
+        assert_eq!(plain.zmp_m[1].unwrap()[0], 0.04);
+        assert_eq!(plain.zmp_m[1].unwrap()[1], 0.01);
+        let excel = "\u{feff}\"t_s\",\"left_fx_n\",\"left_fy_n\",\"left_fz_n\",\"left_mx_nm\",\"left_my_nm\",\"left_mz_nm\"\r\n\
+                     # exported\r\n\
+                     0,0,0,100,0,-2,0\r\n\r\n\
+                     \"0.01\",0,0,100,1,-4,0\r\n";
+        assert_eq!(serde_json::to_value(zmp(excel).unwrap()).unwrap(), serde_json::to_value(plain).unwrap());
+    }
+
+    /// A bad cell is named by its column and its line, counting the lines
+    /// a comment or a blank takes.
+    #[test]
+    fn errors_name_the_line_and_the_column() {
+        let bad = PLAIN.replace("0.01,0,0,100", "# a comment\n\n0.01,0,0,x100");
+        let p = zmp(&bad).unwrap_err();
+        assert!(p.detail.starts_with("CSV line 5: column left_fz_n: 'x100' is not a finite number"), "{}", p.detail);
+        let p = zmp("t_s,left_fz_n\n").unwrap_err();
+        assert!(p.detail.starts_with("CSV line 1: the left foot needs all six columns"), "{}", p.detail);
+        let p = zmp("").unwrap_err();
+        assert!(p.detail.contains("the CSV is empty"), "{}", p.detail);
+        let p = zmp(&PLAIN.replace("0,0,0,100,0,-2,0", "0,0,0,100,0,-2")).unwrap_err();
+        assert!(p.detail.starts_with("CSV line 2: 6 values for 7 columns"), "{}", p.detail);
+    }
 }

@@ -9,10 +9,10 @@
 //! fails, naming the operation, when the spec, the Worker protocol, the
 //! parity suite, the rejection suites or the spec's examples lack one.
 //!
-//! Two operations share a path with another as a second media type:
-//! `gait_plan_csv` is `gait_plan` answered as CSV (`Accept: text/csv`),
-//! and `ft_zmp_csv` is `ft_zmp` sent as CSV (`Content-Type: text/csv`, the
-//! set-up in the query string, parsed here for every caller).
+//! Two operations speak CSV, each on a path of its own: `gait_plan_csv`
+//! (`/v1/gait/plan/csv`) is `gait_plan` answered as CSV, and `ft_zmp_csv`
+//! (`/v1/stability/ft-zmp/csv`) is `ft_zmp` sent as CSV, its set-up in the
+//! query string, parsed here for every caller.
 
 use super::json::{Reply, call, call_csv, reply, reply_until};
 use super::problem::{Problem, ProblemKind};
@@ -59,9 +59,9 @@ pub enum Lane {
 pub enum Media {
     /// JSON in (or nothing, for a GET), JSON out.
     Json,
-    /// A JSON request answered as CSV (`Accept: text/csv`).
+    /// A JSON request answered as CSV (`text/csv`).
     CsvReply,
-    /// A CSV request body with its set-up in the query string.
+    /// A CSV request body (`text/csv`) with its set-up in the query string.
     CsvRequest,
 }
 
@@ -136,7 +136,7 @@ pub const OPERATIONS: &[Operation] = &[
     Operation {
         name: "gait_plan_csv",
         method: Method::Post,
-        path: "/v1/gait/plan",
+        path: "/v1/gait/plan/csv",
         lane: Lane::Heavy,
         media: Media::CsvReply,
         invoke: |i, ctx| call_csv(i.body, ctx, super::gait_plan_csv),
@@ -147,7 +147,7 @@ pub const OPERATIONS: &[Operation] = &[
     Operation {
         name: "ft_zmp_csv",
         method: Method::Post,
-        path: "/v1/stability/ft-zmp",
+        path: "/v1/stability/ft-zmp/csv",
         lane: Lane::Light,
         media: Media::CsvRequest,
         invoke: ft_zmp_csv,
@@ -193,12 +193,13 @@ mod tests {
     use super::*;
 
     #[test]
-    fn names_are_unique_and_variants_share_a_json_operations_path() {
+    fn names_and_routes_are_unique_and_csv_variants_sit_under_their_json_operation() {
         for (i, a) in OPERATIONS.iter().enumerate() {
             assert!(OPERATIONS[i + 1..].iter().all(|b| b.name != a.name), "{} twice", a.name);
+            assert!(OPERATIONS[i + 1..].iter().all(|b| b.path != a.path), "{} twice", a.path);
             if a.media != Media::Json {
-                let base = OPERATIONS.iter().find(|b| b.path == a.path && b.media == Media::Json);
-                assert!(base.is_some(), "{} has no JSON operation on {}", a.name, a.path);
+                let json = a.path.strip_suffix("/csv").and_then(|p| OPERATIONS.iter().find(|b| b.path == p));
+                assert!(json.is_some_and(|b| b.media == Media::Json), "{} has no JSON operation beside it", a.name);
             }
             assert_eq!(a.method == Method::Get, a.lane == Lane::Inline, "{}", a.name);
         }

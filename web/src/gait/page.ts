@@ -505,7 +505,7 @@ export class GaitPage {
   private renderExports(plans: readonly ShownPlan[]): void {
     const rows = plans.map((plan) => {
       const json = html("button", { text: "JSON", title: "The full response, as the core returned it" });
-      const csv = html("button", { text: "CSV", title: "One row per sample, unit-suffixed columns (Accept: text/csv)" });
+      const csv = html("button", { text: "CSV", title: "One row per sample, unit-suffixed columns (POST /v1/gait/plan/csv)" });
       const curl = html("button", { text: "Copy curl", title: `The equivalent POST /v1/gait/plan` });
       for (const button of [json, csv, curl]) {
         button.type = "button";
@@ -558,7 +558,7 @@ export class GaitPage {
 
   private async copyCurl(plan: ShownPlan): Promise<void> {
     if (await copyText(this.curl(plan.request))) {
-      this.exportStatus(`Copied the curl command for ${plan.name} (add -H 'accept: text/csv' for the CSV).`);
+      this.exportStatus(`Copied the curl command for ${plan.name} (post it to /v1/gait/plan/csv for the CSV).`);
     } else {
       byId<HTMLDetailsElement>("gait-curl-details").open = true;
       this.exportStatus("The clipboard is not available here: copy the command below.");

@@ -47,8 +47,8 @@ export type MultibodyZmpResponse = Schemas["MultibodyZmpResponse"];
 export type FtZmpRequest = Schemas["FtZmpRequest"];
 export type FtZmpResponse = Schemas["FtZmpResponse"];
 export type FrictionOut = Schemas["FrictionOut"];
-/** The query parameters of `POST /v1/stability/ft-zmp` with a CSV body (the WASM export takes them as a JSON object). */
-export type FtCsvQuery = NonNullable<operations["ft_zmp"]["parameters"]["query"]>;
+/** The query parameters of `POST /v1/stability/ft-zmp/csv` (the WASM export takes them as a JSON object). */
+export type FtCsvQuery = NonNullable<operations["ft_zmp_csv"]["parameters"]["query"]>;
 export type StaticRequest = Schemas["StaticRequest"];
 export type StaticResponse = Schemas["StaticResponse"];
 export type SlopeLimitOut = Schemas["SlopeLimitOut"];

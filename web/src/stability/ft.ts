@@ -1,6 +1,6 @@
 // The Stability page's F/T section: a CSV of six-axis force/torque readings
 // of both feet (dropped, chosen, or the example generated here), sent with
-// the set-up as the query parameters of `POST /v1/stability/ft-zmp`
+// the set-up as the query parameters of `POST /v1/stability/ft-zmp/csv`
 // (`ft_zmp_csv` in the worker); each foot's centre of pressure, the combined
 // ZMP, the normal forces and, with μ, the friction-cone utilisation come
 // back from the core and are drawn: a top view of both soles with the paths,
