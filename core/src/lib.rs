@@ -28,11 +28,13 @@
 //!   reflected inertia, the actuator catalogue and actuator sizing;
 //! - [`parallelogram`]: the planar parallelogram biped of Virgala et al.
 //!   2022 (its own model: kinematics, slopes, static gait, turning, loads);
+//! - [`cancel`]: the caller's cooperative stop token every long loop polls;
 //! - [`api`]: the only serializable types — the versioned wire contract — and
 //!   one pure function per API operation.
 
 pub mod actuation;
 pub mod api;
+pub mod cancel;
 pub mod dynamics;
 pub mod gait;
 pub mod kinematics;

@@ -86,7 +86,7 @@
 //!
 //! Units: N, N·m, m; world frame REP 103.
 
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use crate::dynamics::rnea::{ExternalWrench, SpatialWrench};
 use crate::gait::zmp_qp::SolverReport;
 use crate::model::{Data, Model, Side};

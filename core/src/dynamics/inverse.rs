@@ -39,7 +39,7 @@
 //!
 //! Units: N·m (revolute) or N (prismatic) for the torques; N, N·m, m.
 
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use crate::dynamics::contact::{
     ContactDistribution, ContactError, ContactParams, FootContact, FootWrench, Realisability, distribute,
 };

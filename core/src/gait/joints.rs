@@ -20,7 +20,7 @@
 
 use super::plan::GaitPattern;
 use super::swing::wrap;
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use crate::kinematics::com_ik::{CcgdConfig, ComIk, ComIkError, ComIkMethod, ComIkTarget, NewtonConfig};
 use crate::kinematics::leg_ik::{LegIkSetupError, LimitViolation};
 use crate::kinematics::{center_of_mass, forward_kinematics};

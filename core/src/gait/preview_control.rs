@@ -78,7 +78,7 @@
 //! weights matter; `Qe` is per m², `R` per (m/s³)².
 
 use super::cart_table::{CartState, CartTable, CartTableError, CartTrajectory, check_plan};
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use nalgebra::{Matrix3, Matrix4, RowVector3, RowVector4, SMatrix, SVector, Vector3, Vector4};
 use std::fmt;
 

@@ -21,7 +21,7 @@ use super::preview_control::{PreviewError, PreviewGains, PreviewParams};
 use super::reference::{Soles, phase_polygons, reference_ramps, sample_ramps};
 use super::timeline::{Timeline, TimelineError};
 use super::zmp_qp::{SupportSchedule, ZmpQpError, ZmpQpParams, zmp_qp};
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use crate::kinematics::forward_kinematics;
 use crate::model::{Data, Model, Side};
 use nalgebra::{Isometry3, Vector2};

@@ -72,7 +72,7 @@
 //! matters: `Qz` is per m², `R` per (m/s³)².
 
 use super::cart_table::{CartState, CartTable, CartTableError, CartTrajectory, check_plan};
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use crate::stability::polygon::{GEOMETRY_TOLERANCE, is_strictly_convex_ccw, signed_area};
 use clarabel::algebra::CscMatrix;
 use clarabel::solver::{DefaultSettings, DefaultSolution, DefaultSolver, IPSolver, SolverStatus, SupportedConeT};
@@ -502,7 +502,7 @@ impl Constraints {
 /// solve is [`ZmpQpError::Cancelled`]. Clarabel's own set-up (equilibration,
 /// ordering, symbolic factorisation) cannot be interrupted: it and one
 /// iteration are what a cancel may wait for (both grow with the samples;
-/// `core::api` caps them, [`crate::api::limits::MAX_ZMP_QP_SAMPLES`]).
+/// `core::api` caps them, `api::limits::MAX_ZMP_QP_SAMPLES`).
 pub fn zmp_qp<P: AsRef<[Point2<f64>]>>(
     cart: &CartTable,
     params: &ZmpQpParams,

@@ -73,11 +73,11 @@
 //! (the leg IK being the 16): 1.3 µs on FORREST's 13 links and 12.6 µs on a
 //! 253-link model, release build on the development machine — so a poll
 //! comes at least every 0.2 ms. `core::api` caps a request's total
-//! ([`crate::api::limits::MAX_COM_IK_WORK`]).
+//! (`api::limits::MAX_COM_IK_WORK`).
 //!
 //! Units: metres, radians.
 
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use crate::kinematics::leg_ik::{LegIkConfig, LegIkError, LegIkSetupError, LegIkSolution};
 use crate::kinematics::{LegIk, center_of_mass, com_jacobian, forward_kinematics, frame_jacobian_columns_to};
 use crate::model::{Data, Model, Side};
@@ -137,7 +137,7 @@ pub struct CcgdConfig {
     /// iterations from 8.7 cm, tested), and beyond what the presets' legs
     /// reach, so hitting it means the method oscillates (`ε` too small for
     /// `a`) or the step is too small for the start. (10 000 until the API
-    /// capped a request's total work, [`crate::api::limits::MAX_COM_IK_WORK`]:
+    /// capped a request's total work, `api::limits::MAX_COM_IK_WORK`:
     /// at 10 000 a 2 000-sample trajectory's cap alone exceeded it.)
     pub max_iterations: usize,
 }

@@ -219,12 +219,12 @@ pub enum ParallelogramError {
         /// The CoG condition's residual at the last iterate \[m\].
         residual: f64,
     },
-    /// The caller's [`Cancel`](crate::api::Cancel) was set.
+    /// The caller's [`Cancel`](crate::cancel::Cancel) was set.
     Cancelled,
 }
 
-impl From<crate::api::Cancelled> for ParallelogramError {
-    fn from(_: crate::api::Cancelled) -> Self {
+impl From<crate::cancel::Cancelled> for ParallelogramError {
+    fn from(_: crate::cancel::Cancelled) -> Self {
         Self::Cancelled
     }
 }
@@ -277,7 +277,7 @@ impl fmt::Display for ParallelogramError {
             Self::NotConverged { iterations, residual } => {
                 write!(f, "the exact CoG solve did not converge in {iterations} iterations (residual {residual} m)")
             }
-            Self::Cancelled => crate::api::Cancelled.fmt(f),
+            Self::Cancelled => crate::cancel::Cancelled.fmt(f),
         }
     }
 }

@@ -68,7 +68,7 @@ use super::forward::{Coordinates, FramePoints, Joint, SagittalPoint};
 use super::loads::{Contact, Loads, loads};
 use super::model::{PRESET_BASE_HEIGHT_M, ParallelogramModel};
 use super::slope::{Configuration, ConfigurationInput, Method, configuration};
-use crate::api::cancel::Cancel;
+use crate::cancel::Cancel;
 use crate::model::Side;
 
 /// Most samples in one gait.

@@ -184,7 +184,7 @@ use super::forward::{Joint, Part, Pose};
 use super::model::{PRESET_BASE_HEIGHT_M, ParallelogramModel};
 use super::slope::{Configuration, ConfigurationInput, Method, configuration};
 use crate::STANDARD_GRAVITY;
-use crate::api::cancel::Cancel;
+use crate::cancel::Cancel;
 use crate::model::Side;
 use std::f64::consts::{FRAC_PI_6, PI};
 

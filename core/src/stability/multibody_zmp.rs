@@ -86,7 +86,7 @@
 //!
 //! Units: kg, m, s, N, N·m; ZMP in metres on the world ground plane.
 
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use crate::dynamics::{BaseMotion, MotionData, forward_motion};
 use crate::gait::joints::{JointTrajectory, differentiate};
 use crate::gait::swing::wrap;

@@ -96,7 +96,7 @@
 //! Units: metres, seconds, kilograms, newton-seconds; ω and k in 1/s.
 
 use super::polygon::{GEOMETRY_TOLERANCE, closest_point, convex_hull, is_strictly_convex_ccw, margin};
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use crate::gait::pendulum::evaluate;
 use crate::gait::plan::GaitPattern;
 use crate::gait::timeline::MAX_SAMPLES;

@@ -10,7 +10,7 @@
 //! Time outside is the number of samples with a negative margin times dt.
 
 use super::polygon::margin;
-use crate::api::cancel::{Cancel, Cancelled};
+use crate::cancel::{Cancel, Cancelled};
 use nalgebra::Point2;
 
 /// The check of a series against its polygons.
