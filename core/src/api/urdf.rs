@@ -1,13 +1,27 @@
 //! `POST /v1/robots/import/urdf`: URDF text → robot model + warnings.
 
-use super::limits::{MAX_POLYGON_VERTICES, MAX_URDF_BYTES};
+use super::limits::{
+    MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES, MAX_URDF_BYTES, MAX_URDF_DEPTH, MAX_URDF_ELEMENTS,
+    MAX_URDF_JOINTS, MAX_URDF_LINKS,
+};
 use super::model::{Origin, RobotModel, SideName, model_problem};
 use super::problem::{Problem, ProblemKind};
 use super::{Ctx, Warning};
 use crate::model::ModelItem;
-use crate::model::urdf::{UrdfError, UrdfFoot, import};
+use crate::model::urdf::{UrdfCaps, UrdfError, UrdfFoot, import};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
+
+/// The caps of `limits.rs` as the import takes them.
+pub const URDF_CAPS: UrdfCaps = UrdfCaps {
+    depth: MAX_URDF_DEPTH,
+    elements: MAX_URDF_ELEMENTS,
+    urdf_links: MAX_URDF_LINKS,
+    urdf_joints: MAX_URDF_JOINTS,
+    links: MAX_LINKS,
+    joints: MAX_JOINTS,
+    frames: MAX_FRAMES,
+};
 
 /// A foot to identify in the URDF.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -69,7 +83,7 @@ pub fn import_urdf(req: UrdfImportRequest, _ctx: &Ctx) -> Result<UrdfImportRespo
         ));
     }
     // The text's caps first (import repeats this scan before parsing).
-    crate::model::urdf::scan(&req.urdf).map_err(urdf_problem)?;
+    crate::model::urdf::scan(&req.urdf, &URDF_CAPS).map_err(urdf_problem)?;
     check_feet(&req.feet)?;
     let mut feet = Vec::with_capacity(req.feet.len());
     for (i, f) in req.feet.iter().enumerate() {
@@ -89,7 +103,7 @@ pub fn import_urdf(req: UrdfImportRequest, _ctx: &Ctx) -> Result<UrdfImportRespo
         };
         feet.push(UrdfFoot { side: f.side.into(), link: f.link.clone(), sole });
     }
-    let (model, warnings) = import(&req.urdf, &feet, req.name.as_deref()).map_err(urdf_problem)?;
+    let (model, warnings) = import(&req.urdf, &feet, req.name.as_deref(), &URDF_CAPS).map_err(urdf_problem)?;
     Ok(UrdfImportResponse {
         model: RobotModel::from_model(&model),
         warnings: warnings.into_iter().map(|m| Warning::general("urdf_import", m)).collect(),
@@ -150,4 +164,15 @@ fn check_feet(feet: &[UrdfFootRequest]) -> Result<(), Problem> {
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The domain's URDF tests run with the API's caps.
+    #[test]
+    fn the_domain_tests_use_these_caps() {
+        assert_eq!(URDF_CAPS, crate::model::urdf::TEST_CAPS);
+    }
 }

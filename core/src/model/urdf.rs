@@ -23,10 +23,11 @@
 //! urdf-rs's RustyXML and serde-xml-rs) sees the text, a streaming
 //! `quick-xml` pass ([`scan`], one loop, no recursion) checks that the
 //! root element is `<robot>`, that there is no DTD, and the nesting depth,
-//! element count and `<link>`/`<joint>` counts against
-//! [`crate::api::limits`] — a few thousand nested elements used to overflow
-//! the stack. After the conversion the model's bodies, joints and frames
-//! are checked against the caps every other operation applies. Merged
+//! element count and `<link>`/`<joint>` counts against the caller's
+//! [`UrdfCaps`] (the API's values live in `api/limits.rs`) — a few thousand
+//! nested elements used to overflow the stack. After the conversion the
+//! model's bodies, joints and frames are checked against the same caps'
+//! model sizes, the ones every other operation applies. Merged
 //! links count as frames: 10,000 links on fixed joints would make few
 //! bodies but 10,000 frames, and are refused by the `<link>` count (and
 //! the element count) before parsing.
@@ -41,11 +42,29 @@ use super::inertia::MassProperties;
 use super::{
     FootSpec, FrameSpec, JointKind, JointLimits, JointSpec, LinkSpec, Model, ModelBuilder, ModelProblem, Side,
 };
-use crate::api::limits::{
-    MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_URDF_DEPTH, MAX_URDF_ELEMENTS, MAX_URDF_JOINTS, MAX_URDF_LINKS,
-};
 use nalgebra::{Isometry3, Point2, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
+
+/// The size caps of an import: the XML's shape, checked by [`scan`] before
+/// any recursive parser runs, and the converted model's sizes. The caller
+/// owns the values (the API's are in `api/limits.rs`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UrdfCaps {
+    /// Deepest element nesting, the `<robot>` root being level 1.
+    pub depth: usize,
+    /// Most XML elements.
+    pub elements: usize,
+    /// Most `<link>` children of the root.
+    pub urdf_links: usize,
+    /// Most `<joint>` children of the root.
+    pub urdf_joints: usize,
+    /// Most bodies (moving links) of the converted model.
+    pub links: usize,
+    /// Most moving joints of the converted model.
+    pub joints: usize,
+    /// Most links merged through fixed joints, kept as frames.
+    pub frames: usize,
+}
 
 /// A foot to identify in the URDF.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,7 +85,7 @@ pub enum UrdfError {
     Parse(String),
     /// The URDF parses but uses something gaitlab does not model.
     Unsupported(String),
-    /// The URDF is larger than a cap of [`crate::api::limits`] (nesting,
+    /// The URDF is larger than one of its [`UrdfCaps`] (nesting,
     /// elements, links, joints, frames).
     TooLarge(String),
     /// Foot `index` of the request cannot be set up.
@@ -82,10 +101,16 @@ pub enum UrdfError {
     Model(Vec<ModelProblem>),
 }
 
-/// Imports `urdf`, naming the model `name` (the URDF's robot name if
-/// `None`). Returns the model and warnings about what was assumed.
-pub fn import(urdf: &str, feet: &[UrdfFoot], name: Option<&str>) -> Result<(Model, Vec<String>), UrdfError> {
-    let robot = parse(urdf)?;
+/// Imports `urdf` within `caps`, naming the model `name` (the URDF's
+/// robot name if `None`). Returns the model and warnings about what was
+/// assumed.
+pub fn import(
+    urdf: &str,
+    feet: &[UrdfFoot],
+    name: Option<&str>,
+    caps: &UrdfCaps,
+) -> Result<(Model, Vec<String>), UrdfError> {
+    let robot = parse(urdf, caps)?;
     let mut warnings = Vec::new();
 
     let mut links: HashMap<&str, &urdf_rs::Link> = HashMap::new();
@@ -205,9 +230,9 @@ pub fn import(urdf: &str, feet: &[UrdfFoot], name: Option<&str>) -> Result<(Mode
         ));
     }
     let counts = [
-        ("moving links", body_order.len(), MAX_LINKS),
-        ("moving joints", body_order.len() - 1, MAX_JOINTS),
-        ("links merged through fixed joints (kept as frames)", fixed_names.len(), MAX_FRAMES),
+        ("moving links", body_order.len(), caps.links),
+        ("moving joints", body_order.len() - 1, caps.joints),
+        ("links merged through fixed joints (kept as frames)", fixed_names.len(), caps.frames),
     ];
     for (what, n, max) in counts {
         if n > max {
@@ -296,13 +321,22 @@ const NUMERIC_ATTRIBUTES: [&str; 20] = [
 
 /// Checks the XML's shape and size in one streaming pass, before any
 /// recursive parser runs: the root is `<robot>`, no DTD, nesting at most
-/// [`MAX_URDF_DEPTH`] deep, at most [`MAX_URDF_ELEMENTS`] elements and at
-/// most [`MAX_URDF_LINKS`] `<link>` and [`MAX_URDF_JOINTS`] `<joint>`
-/// children of the root. Comments, CDATA, processing instructions and
+/// `caps.depth` deep, at most `caps.elements` elements and at most
+/// `caps.urdf_links` `<link>` and `caps.urdf_joints` `<joint>` children of
+/// the root. Comments, CDATA, processing instructions and
 /// attribute values (`>` included) are skipped by the reader, so only real
 /// elements count. An XML error stops the scan (no parser runs after it).
-pub fn scan(urdf: &str) -> Result<(), UrdfError> {
+pub fn scan(urdf: &str, caps: &UrdfCaps) -> Result<(), UrdfError> {
     use quick_xml::events::Event;
+    let UrdfCaps {
+        depth: max_depth,
+        elements: max_elements,
+        urdf_links: max_urdf_links,
+        urdf_joints: max_urdf_joints,
+        links: max_links,
+        joints: max_joints,
+        frames: max_frames,
+    } = *caps;
     let mut reader = quick_xml::Reader::from_str(urdf);
     let (mut depth, mut elements, mut links, mut joints) = (0_usize, 0_usize, 0_usize, 0_usize);
     let mut root_seen = false;
@@ -331,13 +365,13 @@ pub fn scan(urdf: &str) -> Result<(), UrdfError> {
         let name = String::from_utf8_lossy(name.as_ref());
         let too_large = |what: String| UrdfError::TooLarge(format!("{}: <{name}>: {what}", position(urdf, at)));
         elements += 1;
-        if depth + 1 > MAX_URDF_DEPTH {
+        if depth + 1 > max_depth {
             return Err(too_large(format!(
-                "elements nested more than {MAX_URDF_DEPTH} deep (a URDF nests about 6 deep: robot, link, visual, geometry, mesh)"
+                "elements nested more than {max_depth} deep (a URDF nests about 6 deep: robot, link, visual, geometry, mesh)"
             )));
         }
-        if elements > MAX_URDF_ELEMENTS {
-            return Err(too_large(format!("more than {MAX_URDF_ELEMENTS} XML elements")));
+        if elements > max_elements {
+            return Err(too_large(format!("more than {max_elements} XML elements")));
         }
         match depth {
             0 if root_seen => {
@@ -355,17 +389,17 @@ pub fn scan(urdf: &str) -> Result<(), UrdfError> {
             0 => root_seen = true,
             1 if name == "link" => {
                 links += 1;
-                if links > MAX_URDF_LINKS {
+                if links > max_urdf_links {
                     return Err(too_large(format!(
-                        "more than {MAX_URDF_LINKS} links (at most {MAX_LINKS} bodies and {MAX_FRAMES} links merged through fixed joints, plus a world link)"
+                        "more than {max_urdf_links} links (at most {max_links} bodies and {max_frames} links merged through fixed joints, plus a world link)"
                     )));
                 }
             }
             1 if name == "joint" => {
                 joints += 1;
-                if joints > MAX_URDF_JOINTS {
+                if joints > max_urdf_joints {
                     return Err(too_large(format!(
-                        "more than {MAX_URDF_JOINTS} joints (at most {MAX_JOINTS} moving and {MAX_FRAMES} fixed, plus a floating one)"
+                        "more than {max_urdf_joints} joints (at most {max_joints} moving and {max_frames} fixed, plus a floating one)"
                     )));
                 }
             }
@@ -401,8 +435,8 @@ fn position(text: &str, at: usize) -> String {
 
 /// Parses URDF text, with the best position information available. The
 /// text is [`scan`]ned first: nothing recursive runs on unchecked text.
-fn parse(urdf: &str) -> Result<urdf_rs::Robot, UrdfError> {
-    scan(urdf)?;
+fn parse(urdf: &str, caps: &UrdfCaps) -> Result<urdf_rs::Robot, UrdfError> {
+    scan(urdf, caps)?;
     let doc = roxmltree::Document::parse(urdf).map_err(|e| UrdfError::Parse(format!("XML error: {e}")))?;
     urdf_rs::read_from_string(urdf).map_err(|e| {
         let located = doc.descendants().filter(|n| n.is_element()).find_map(|n| {
@@ -485,9 +519,20 @@ fn sole_from_collision_box(link: &urdf_rs::Link) -> Option<(Isometry3<f64>, Vec<
     })
 }
 
+/// The API's caps (`api/limits.rs`), restated for the domain's tests; the
+/// API's own tests check that they are the same.
+#[cfg(test)]
+pub(crate) const TEST_CAPS: UrdfCaps =
+    UrdfCaps { depth: 32, elements: 20_000, urdf_links: 769, urdf_joints: 768, links: 256, joints: 255, frames: 512 };
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const MAX_URDF_DEPTH: usize = TEST_CAPS.depth;
+    const MAX_URDF_ELEMENTS: usize = TEST_CAPS.elements;
+    const MAX_URDF_LINKS: usize = TEST_CAPS.urdf_links;
+    const MAX_URDF_JOINTS: usize = TEST_CAPS.urdf_joints;
     use crate::kinematics::{center_of_mass, forward_kinematics};
     use crate::model::{Data, JointSpec};
     use nalgebra::Matrix3;
@@ -592,7 +637,7 @@ mod tests {
 
     #[test]
     fn biped12_imports_to_the_hand_built_model() {
-        let (imported, warnings) = import(BIPED12, &feet(), None).unwrap();
+        let (imported, warnings) = import(BIPED12, &feet(), None, &TEST_CAPS).unwrap();
         let hand = hand_built();
         assert_eq!(imported.nq(), 12);
         assert!(warnings.iter().any(|w| w.contains("floating joint 'floating_base'")), "{warnings:?}");
@@ -639,29 +684,29 @@ mod tests {
             "<child link=\"r_shank\"/>",
             "<child link=\"r_shank\"/>\n    <mimic joint=\"l_knee\" multiplier=\"1\"/>",
         );
-        match import(&mimic, &feet(), None) {
+        match import(&mimic, &feet(), None, &TEST_CAPS) {
             Err(UrdfError::Unsupported(m)) => assert!(m.contains("r_knee") && m.contains("mimic"), "{m}"),
             other => panic!("{other:?}"),
         }
         let planar = BIPED12.replacen("type=\"revolute\"", "type=\"planar\"", 1);
-        match import(&planar, &feet(), None) {
+        match import(&planar, &feet(), None, &TEST_CAPS) {
             Err(UrdfError::Unsupported(m)) => assert!(m.contains("l_hip_yaw") && m.contains("Planar"), "{m}"),
             other => panic!("{other:?}"),
         }
-        match import("<robot name=\"x\"><link name=\"a\"></robot>", &feet(), None) {
+        match import("<robot name=\"x\"><link name=\"a\"></robot>", &feet(), None, &TEST_CAPS) {
             Err(UrdfError::Parse(m)) => assert!(!m.is_empty()),
             other => panic!("{other:?}"),
         }
         let mut bad_feet = feet();
         bad_feet[1].link = "r_toe".into();
-        match import(BIPED12, &bad_feet, None) {
+        match import(BIPED12, &bad_feet, None, &TEST_CAPS) {
             Err(UrdfError::Foot { index: 1, field: "link", message }) => assert!(message.contains("r_toe")),
             other => panic!("{other:?}"),
         }
         let mut no_box = feet();
         no_box[0].link = "l_foot".into();
         assert!(matches!(
-            import(BIPED12, &no_box, None),
+            import(BIPED12, &no_box, None, &TEST_CAPS),
             Err(UrdfError::Foot { index: 0, field: "sole_polygon_m", .. })
         ));
     }
@@ -672,7 +717,7 @@ mod tests {
     }
 
     fn too_large(text: &str) -> String {
-        match scan(text) {
+        match scan(text, &TEST_CAPS) {
             Err(UrdfError::TooLarge(m)) => m,
             other => panic!("{other:?}"),
         }
@@ -682,16 +727,16 @@ mod tests {
     fn the_scan_caps_nesting_before_any_parser_recurses() {
         // The root is level 1: 31 more levels are accepted, 32 are not.
         let ok = robot(&format!("{}{}", "<x>".repeat(MAX_URDF_DEPTH - 1), "</x>".repeat(MAX_URDF_DEPTH - 1)));
-        assert_eq!(scan(&ok), Ok(()));
+        assert_eq!(scan(&ok, &TEST_CAPS), Ok(()));
         let deep = robot(&format!("{}{}", "<x>".repeat(MAX_URDF_DEPTH), "</x>".repeat(MAX_URDF_DEPTH)));
         let m = too_large(&deep);
         assert!(m.contains("line 1") && m.contains("nested more than 32"), "{m}");
         // The finding's crasher (4,000 levels, which overflowed the stack in
         // urdf-rs) is refused by the import itself, with no parser run.
         let crasher = robot(&format!("{}{}", "<x>".repeat(4000), "</x>".repeat(4000)));
-        assert!(matches!(import(&crasher, &feet(), None), Err(UrdfError::TooLarge(_))));
+        assert!(matches!(import(&crasher, &feet(), None, &TEST_CAPS), Err(UrdfError::TooLarge(_))));
         // Self-closing elements do not nest.
-        assert_eq!(scan(&robot(&"<x/>".repeat(100))), Ok(()));
+        assert_eq!(scan(&robot(&"<x/>".repeat(100)), &TEST_CAPS), Ok(()));
     }
 
     #[test]
@@ -707,7 +752,7 @@ mod tests {
         assert!(too_large(&robot(&joints)).contains("joints"));
         // Only the root's children count: a transmission's <joint> is not a joint.
         let nested = format!("<transmission>{}</transmission>", "<joint name=\"j\"/>".repeat(MAX_URDF_JOINTS + 1));
-        assert_eq!(scan(&robot(&nested)), Ok(()));
+        assert_eq!(scan(&robot(&nested), &TEST_CAPS), Ok(()));
     }
 
     #[test]
@@ -719,9 +764,9 @@ mod tests {
             format!("<?gaitlab {tags} ?>"),
             "<x note=\"a > b\" other='>>'/>".to_string(),
         ] {
-            assert_eq!(scan(&robot(&inner)), Ok(()), "{inner}");
+            assert_eq!(scan(&robot(&inner), &TEST_CAPS), Ok(()), "{inner}");
         }
-        assert_eq!(scan(BIPED12), Ok(()));
+        assert_eq!(scan(BIPED12, &TEST_CAPS), Ok(()));
     }
 
     #[test]
@@ -733,7 +778,7 @@ mod tests {
             ("just text", "no <robot> element"),
             ("<robot name=\"x\"><link></robot>", "XML error at line 1"),
         ] {
-            match scan(text) {
+            match scan(text, &TEST_CAPS) {
                 Err(UrdfError::Parse(m)) => assert!(m.contains(expected), "{text}: {m}"),
                 other => panic!("{text}: {other:?}"),
             }
@@ -751,7 +796,7 @@ mod tests {
             );
         }
         star += "</robot>";
-        match import(&star, &[], None) {
+        match import(&star, &[], None, &TEST_CAPS) {
             Err(UrdfError::TooLarge(m)) => assert!(m.starts_with("300 moving links"), "{m}"),
             other => panic!("{other:?}"),
         }
