@@ -362,41 +362,35 @@ pub fn size(actuator: &Actuator, effort: &[f64], speed: &[f64], settings: &Sizin
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::actuation::catalog::find;
+    use crate::actuation::catalog::{Rotary, RotaryRating};
 
     fn settings(sf: f64) -> SizingSettings {
         SizingSettings { safety_factor: sf, supply_v: Some(6.0), dt: 0.01 }
     }
 
-    /// Virgala et al. 2022 §7: the HS-645MG needs 585 N·mm; at 6 V it gives 9.6 kg·cm
-    /// = 941.4 N·mm (the paper rounds to 942): it passes with a safety
-    /// factor of 941.4 / 585 = 1.609, so at S = 1.6 and fails at S = 1.7.
-    #[test]
-    fn virgala2022_hs645mg_holds_the_ankle() {
-        let a = find("hitec_hs645mg").unwrap();
-        let effort = [0.2, 0.585, 0.4];
-        let speed = [0.0; 3];
-        let r = size(a, &effort, &speed, &settings(1.0));
-        let peak = &r.checks[0];
-        assert_eq!(peak.verdict, Verdict::Pass);
-        assert!((peak.margin.unwrap() - 0.94144 / 0.585).abs() < 1e-4, "{:?}", peak.margin);
-        assert_eq!(size(a, &effort, &speed, &settings(1.6)).overall, Verdict::Pass);
-        assert_eq!(size(a, &effort, &speed, &settings(1.7)).overall, Verdict::Fail);
+    /// The catalogue's HS-645MG at 6 V (9.6 kg·cm, 0.20 s/60°); the
+    /// catalogue's own entries are checked against their papers in
+    /// `api/catalog.rs`.
+    fn hs645mg() -> Actuator {
+        let rating = RotaryRating {
+            supply_v: Some(6.0),
+            torque_speed: TorqueSpeed::Line { stall_torque_nm: 0.9414384, no_load_speed_radps: 5.235987755982988 },
+        };
+        let r = Ratings::RotaryServo(Rotary { ratings: vec![rating], continuous_torque_nm: None, motor: None });
+        Actuator::custom("hitec_hs645mg", "Hitec HS-645MG", Some(0.055), r).unwrap()
     }
 
-    /// Virgala et al. 2022: the L12 needs 12 N of its 24.5 N (safety factor 2.04), and
-    /// the HS-82MG 28.5 N·mm of its 3.4 kg·cm = 333.4 N·mm (11.7).
-    #[test]
-    fn virgala2022_l12_and_hs82mg_verdicts() {
-        let l12 = find("firgelli_l12_virgala2022").unwrap();
-        let r = size(l12, &[5.0, 12.0], &[0.0, 0.0], &settings(1.0));
-        assert!((r.checks[0].margin.unwrap() - 24.5 / 12.0).abs() < 1e-12);
-        assert_eq!(r.overall, Verdict::Pass);
-        assert_eq!(r.holding_power, Some(0.0), "the L12 is self-locking: {r:?}");
-        let hs82 = find("hitec_hs82mg").unwrap();
-        let r = size(hs82, &[0.0285], &[0.0], &settings(1.0));
-        assert!((r.checks[0].margin.unwrap() - 0.33343 / 0.0285).abs() < 1e-3, "{:?}", r.checks[0].margin);
-        assert_eq!(r.overall, Verdict::Pass);
+    /// Zhu & Thomas 2023 Table 2's knee drive: 195 N·m, 15.8 rpm.
+    fn forrest_knee() -> Actuator {
+        let rating = RotaryRating {
+            supply_v: None,
+            torque_speed: TorqueSpeed::Limits {
+                max_torque_nm: 195.0,
+                max_speed_radps: 15.8 * std::f64::consts::PI / 30.0,
+            },
+        };
+        let r = Ratings::JointDrive(Rotary { ratings: vec![rating], continuous_torque_nm: None, motor: None });
+        Actuator::custom("forrest_knee", "FORREST knee", None, r).unwrap()
     }
 
     /// The torque–speed line of a DC servo: at half the no-load speed only
@@ -404,7 +398,7 @@ mod tests {
     /// ω₀ = 5.236 rad/s; 0.5 N·m at 2.618 rad/s needs more than 0.4707.
     #[test]
     fn the_torque_speed_line_binds_at_speed() {
-        let a = find("hitec_hs645mg").unwrap();
+        let a = &hs645mg();
         let r = size(a, &[0.5, 0.3], &[2.618, 0.0], &settings(1.0));
         let ts = r.checks.iter().find(|c| c.kind == CheckKind::TorqueSpeed).unwrap();
         assert_eq!(ts.verdict, Verdict::Fail);
@@ -418,7 +412,7 @@ mod tests {
     /// periods (here 100 samples of one period: exact to round-off).
     #[test]
     fn rms_of_a_sine() {
-        let a = find("hitec_hs645mg").unwrap();
+        let a = &hs645mg();
         let effort: Vec<f64> = (0..100).map(|k| 0.4 * (std::f64::consts::TAU * k as f64 / 100.0).sin()).collect();
         let r = size(a, &effort, &vec![0.0; 100], &settings(1.0));
         assert!((r.rms_effort - 0.4 / 2f64.sqrt()).abs() < 1e-12);
@@ -430,7 +424,7 @@ mod tests {
     /// 2 J; braking (negative power) adds nothing.
     #[test]
     fn energy_counts_positive_work() {
-        let a = find("forrest_knee").unwrap();
+        let a = &forrest_knee();
         let mut effort = vec![1.0; 100];
         effort.extend(vec![-1.0; 100]);
         let r = size(a, &effort, &vec![2.0; 200], &settings(1.0));

@@ -1,16 +1,17 @@
 //! Actuators on the wire: `GET /v1/actuators` (the catalogue) and the
 //! inline actuators of a sizing request, in one shape — the shape of the
-//! catalogue file itself (`core/src/actuation/catalog.json`), which is read
-//! through these types.
+//! catalogue file itself (`core/src/actuation/catalog.json`), which
+//! [`super::catalog`] reads through these types.
 //!
 //! Units are SI and named by suffix: N·m (`_nm`), rad/s (`_radps`), N
 //! (`_n`), m/s (`_mps`), m (`_m`), kg (`_kg`), V (`_v`).
 
+use super::catalog::catalog;
 use super::json;
 use super::problem::{FieldError, Problem, ProblemKind};
 use crate::actuation::catalog::{
     Access, Actuator, ActuatorProblem, ForceSpeed, Linear, MotorConstants, Ratings, Rotary, RotaryRating, Source,
-    TorqueSpeed, catalog,
+    TorqueSpeed,
 };
 use serde::{Deserialize, Serialize};
 
@@ -269,16 +270,6 @@ pub struct SourceSpec {
     pub note: Option<String>,
 }
 
-/// The catalogue file.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct CatalogFile {
-    /// What the file is.
-    pub about: String,
-    /// The entries.
-    pub actuators: Vec<ActuatorSpec>,
-}
-
 impl ActuatorSpec {
     /// The entry's id.
     pub fn id(&self) -> &str {
@@ -467,10 +458,14 @@ impl SourceSpec {
     }
 }
 
-/// A 422 listing an inline actuator's problems under `at`.
-pub(crate) fn actuator_problem(at: &str, problems: &[ActuatorProblem]) -> Problem {
-    let mut p =
-        Problem::new(ProblemKind::InvalidRequest, format!("{} problem(s) in the actuator at {at}", problems.len()));
+/// A 422 listing an inline actuator's problems under `at`, its detail
+/// naming the actuator at `described` (`at` itself but for the
+/// parallelogram's sizing, see [`super::drives::ActuatorRefError`]).
+pub(crate) fn actuator_problem(at: &str, described: &str, problems: &[ActuatorProblem]) -> Problem {
+    let mut p = Problem::new(
+        ProblemKind::InvalidRequest,
+        format!("{} problem(s) in the actuator at {described}", problems.len()),
+    );
     p.errors = problems
         .iter()
         .map(|e| FieldError {
@@ -517,7 +512,7 @@ mod tests {
             "ratings": [{"supply_v": 6.0, "stall_torque_nm": -1.0}]
         }))
         .unwrap();
-        let p = actuator_problem("/joints/0/actuator", &spec.to_actuator().unwrap_err());
+        let p = actuator_problem("/joints/0/actuator", "/joints/0/actuator", &spec.to_actuator().unwrap_err());
         assert_eq!(p.errors[0].pointer, "/joints/0/actuator/ratings/0/stall_torque_nm");
     }
 }

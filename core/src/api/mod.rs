@@ -34,6 +34,7 @@
 pub mod actuators;
 pub mod balance;
 pub mod cancel;
+pub mod catalog;
 pub mod com_ik;
 pub mod drives;
 pub mod dynamics;
