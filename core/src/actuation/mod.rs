@@ -48,7 +48,9 @@ use std::fmt;
 
 pub mod ball_screw_knee;
 pub mod catalog;
+pub mod drive_sweep;
 pub mod gear;
+pub mod group_sizing;
 pub mod linear_link;
 pub mod parallel_ankle;
 pub mod servo;
@@ -435,6 +437,34 @@ impl Drive {
             }
         }
         Ok(())
+    }
+}
+
+/// A drive with the signs that carry a robot's joints into the drive's own
+/// convention (the parallel ankle's paper joints against a preset's; 1
+/// otherwise): the drive sees `sign · (q, q̇, τ)` of each joint.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SignedDrive {
+    /// The drive.
+    pub drive: Drive,
+    /// Per joint, 1 or −1.
+    pub signs: [f64; 2],
+}
+
+impl SignedDrive {
+    /// `drive` with the robot's joints in its own convention.
+    pub fn new(drive: Drive) -> SignedDrive {
+        SignedDrive { drive, signs: [1.0; 2] }
+    }
+
+    /// Maps joint states (in the robot's convention) to the actuators.
+    pub fn to_actuators(&self, joints: &[JointState], out: &mut [ActuatorState]) -> Result<(), DriveError> {
+        let mut j = [JointState::default(); 2];
+        for (k, s) in joints.iter().enumerate() {
+            let sign = self.signs[k];
+            j[k] = JointState { position: sign * s.position, velocity: sign * s.velocity, effort: sign * s.effort };
+        }
+        self.drive.actuator_side_to(&j[..joints.len()], out)
     }
 }
 

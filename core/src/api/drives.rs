@@ -13,15 +13,17 @@
 
 use super::Ctx;
 use super::actuators::ActuatorSpec;
+use super::catalog::find;
 use super::json;
 use super::problem::Problem;
-use crate::actuation::ball_screw_knee::{KneeParams, MotorLimits};
-use crate::actuation::catalog::{Actuator, ActuatorKind, Ratings, find};
-use crate::actuation::linear_link::RangeEnd;
+use crate::actuation::ball_screw_knee::KneeParams;
+use crate::actuation::catalog::{Actuator, ActuatorProblem};
+use crate::actuation::drive_sweep::{PeakLimits, SweepError, default_range, peak_limits, sweep_ankle, sweep_curve};
+use crate::actuation::group_sizing::actuator_fits;
 use crate::actuation::parallel_ankle::{AnkleMotorLimits, AnkleParams, AnkleReach};
 use crate::actuation::{
-    ActuatorLoad, ActuatorState, BallScrewKnee, Drive, DriveError, Efficiency, GearDrive, GearParams, JointState,
-    LinearLink, LinearLinkParams, LinkGeometry, ParallelAnkle, ServoDrive, ServoParams,
+    BallScrewKnee, Drive, DriveError, Efficiency, GearDrive, GearParams, LinearLink, LinearLinkParams, LinkGeometry,
+    ParallelAnkle, ServoDrive, ServoParams, SignedDrive,
 };
 use serde::{Deserialize, Serialize};
 
@@ -243,26 +245,6 @@ enum LinkGeometrySpecTwin {
 
 json::deserialize_internally_tagged!(LinkGeometrySpec, "type", LinkGeometrySpecTwin);
 
-/// A drive ready to map joint states, with the signs that carry the
-/// robot's joints into its own convention.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct ResolvedDrive {
-    pub drive: Drive,
-    pub signs: [f64; 2],
-}
-
-impl ResolvedDrive {
-    /// Maps joint states (in the robot's convention) to the actuators.
-    pub fn to_actuators(&self, joints: &[JointState], out: &mut [ActuatorState]) -> Result<(), DriveError> {
-        let mut j = [JointState::default(); 2];
-        for (k, s) in joints.iter().enumerate() {
-            let sign = self.signs[k];
-            j[k] = JointState { position: sign * s.position, velocity: sign * s.velocity, effort: sign * s.effort };
-        }
-        self.drive.actuator_side_to(&j[..joints.len()], out)
-    }
-}
-
 fn drive_problem(at: &str, e: DriveError) -> Problem {
     match e {
         DriveError::Parameter { field, .. } => {
@@ -286,7 +268,7 @@ impl DriveSpec {
     }
 
     /// The validated drive; problems point under `at`.
-    pub(crate) fn resolve(&self, at: &str) -> Result<ResolvedDrive, Problem> {
+    pub(crate) fn resolve(&self, at: &str) -> Result<SignedDrive, Problem> {
         let err = |e| drive_problem(at, e);
         let mut signs = [1.0; 2];
         let drive = match self {
@@ -381,22 +363,7 @@ impl DriveSpec {
                 })?)
             }
         };
-        Ok(ResolvedDrive { drive, signs })
-    }
-}
-
-/// Whether an actuator of `kind` can sit behind `drive`: a linear actuator
-/// needs a linear link, a joint drive (rated at the joint) the direct drive.
-pub(crate) fn kind_fits(kind: ActuatorKind, drive: &Drive) -> Result<(), &'static str> {
-    match (kind, drive) {
-        (ActuatorKind::LinearActuator, Drive::LinearLink(_)) => Ok(()),
-        (ActuatorKind::LinearActuator, _) => Err("a linear actuator needs a linear_link drive"),
-        (_, Drive::LinearLink(_)) => Err("a linear_link drive needs a linear actuator"),
-        (ActuatorKind::JointDrive, Drive::Servo(_)) => Ok(()),
-        (ActuatorKind::JointDrive, _) => {
-            Err("a joint drive is rated at the joint: use the direct drive, or give the motor's own ratings inline")
-        }
-        (ActuatorKind::RotaryServo, _) => Ok(()),
+        Ok(SignedDrive { drive, signs })
     }
 }
 
@@ -427,26 +394,46 @@ impl<'de> Deserialize<'de> for ActuatorRef {
     }
 }
 
-impl ActuatorRef {
-    /// The actuator; problems point at `at`.
-    pub(crate) fn resolve(&self, at: &str) -> Result<Actuator, Problem> {
+/// Why an actuator reference names no actuator.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) enum ActuatorRefError {
+    /// No catalogue entry has the id.
+    Unknown(String),
+    /// The inline actuator's problems, by field relative to it.
+    Inline(Vec<ActuatorProblem>),
+}
+
+impl ActuatorRefError {
+    /// The problem, pointing at `at`.
+    pub(crate) fn problem(&self, at: &str) -> Problem {
+        self.problem_described(at, at)
+    }
+
+    /// The problem pointing at `at`, an inline actuator's detail naming
+    /// `described` (the parallelogram's sizing names its joint's actuator
+    /// there: the detail it has always sent).
+    pub(crate) fn problem_described(&self, at: &str, described: &str) -> Problem {
         match self {
-            ActuatorRef::Id(id) => find(id).cloned().ok_or_else(|| {
+            ActuatorRefError::Unknown(id) => {
                 Problem::invalid(at, format!("no actuator '{id}' in the catalogue; GET /v1/actuators lists them"))
-            }),
-            ActuatorRef::Inline(spec) => spec.to_actuator().map_err(|p| super::actuators::actuator_problem(at, &p)),
+            }
+            ActuatorRefError::Inline(problems) => super::actuators::actuator_problem(at, described, problems),
         }
     }
 }
 
-/// An actuator's peak effort and speed at a supply voltage (the highest
-/// peak when none is given or the actuator has none at it).
-pub(crate) fn peak_limits(a: &Actuator, supply_v: Option<f64>) -> (f64, Option<f64>) {
-    match a.ratings() {
-        Ratings::RotaryServo(_) | Ratings::JointDrive(_) => a
-            .rating_for(supply_v)
-            .map_or((0.0, None), |x| (x.torque_speed.peak_torque_nm(), x.torque_speed.max_speed_radps())),
-        Ratings::LinearActuator(l) => (l.max_force_n, l.no_load_speed_mps),
+impl ActuatorRef {
+    /// The actuator, or why there is none.
+    pub(crate) fn actuator(&self) -> Result<Actuator, ActuatorRefError> {
+        match self {
+            ActuatorRef::Id(id) => find(id).cloned().ok_or_else(|| ActuatorRefError::Unknown(id.clone())),
+            ActuatorRef::Inline(spec) => spec.to_actuator().map_err(ActuatorRefError::Inline),
+        }
+    }
+
+    /// The actuator; problems point at `at`.
+    pub(crate) fn resolve(&self, at: &str) -> Result<Actuator, Problem> {
+        self.actuator().map_err(|e| e.problem(at))
     }
 }
 
@@ -580,15 +567,19 @@ pub struct DriveEvaluateResponse {
     pub actuator_limits: Option<ActuatorLimitsIn>,
 }
 
-fn linspace(range: [f64; 2], n: usize, k: usize) -> f64 {
-    if k + 1 == n { range[1] } else { range[0] + (range[1] - range[0]) * k as f64 / (n - 1) as f64 }
-}
-
 fn check_range(at: &str, r: [f64; 2]) -> Result<[f64; 2], Problem> {
     if r.iter().all(|v| v.is_finite()) && r[0] < r[1] {
         Ok(r)
     } else {
         Err(Problem::invalid(at, "must be two finite numbers, from < to"))
+    }
+}
+
+/// A sweep error as a problem: the drive's own at `/range`.
+fn sweep_problem(e: SweepError) -> Problem {
+    match e {
+        SweepError::Drive(_) | SweepError::UnboundedSpeed => Problem::invalid("/range", e.to_string()),
+        SweepError::Cancelled => super::cancel::cancelled(),
     }
 }
 
@@ -603,9 +594,8 @@ pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvalu
         }
         (Some(a), None) => {
             let a = a.resolve("/actuator")?;
-            kind_fits(a.kind(), &resolved.drive).map_err(|e| Problem::invalid("/actuator", e))?;
-            let (effort, speed) = peak_limits(&a, req.supply_v);
-            Some((effort, speed))
+            actuator_fits(a.kind(), &resolved.drive).map_err(|e| Problem::invalid("/actuator", e))?;
+            Some(peak_limits(&a, req.supply_v))
         }
         (None, Some(l)) => {
             for (f, v) in [("effort", l.effort), ("speed", l.speed)] {
@@ -613,11 +603,11 @@ pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvalu
                     return Err(Problem::invalid(format!("/actuator_limits/{f}"), "must be a finite number > 0"));
                 }
             }
-            Some((l.effort, Some(l.speed)))
+            Some(PeakLimits { effort: l.effort, speed: Some(l.speed) })
         }
         (None, None) => None,
     };
-    let limits_out = limits.map(|(effort, speed)| ActuatorLimitsIn { effort, speed: speed.unwrap_or(0.0) });
+    let limits_out = limits.map(|l| ActuatorLimitsIn { effort: l.effort, speed: l.speed.unwrap_or(0.0) });
     let mut out = DriveEvaluateResponse {
         drive: req.drive.type_name().into(),
         curve: None,
@@ -635,8 +625,10 @@ pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvalu
         let r1 = check_range("/range", r1)?;
         let r2 = check_range("/range_2", req.range_2.unwrap_or(r1))?;
         let motor = match limits {
-            Some((effort, Some(speed))) => Some(AnkleMotorLimits { torque_nm: [effort; 2], speed_rad_s: [speed; 2] }),
-            Some((_, None)) => {
+            Some(PeakLimits { effort, speed: Some(speed) }) => {
+                Some(AnkleMotorLimits { torque_nm: [effort; 2], speed_rad_s: [speed; 2] })
+            }
+            Some(PeakLimits { speed: None, .. }) => {
                 return Err(Problem::invalid(
                     "/actuator",
                     "the ankle's capability needs an actuator with a speed rating",
@@ -644,42 +636,8 @@ pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvalu
             }
             None => None,
         };
-        let s = resolved.signs;
-        let mut grid = Vec::with_capacity(n * n);
-        for i in 0..n {
-            for k in 0..n {
-                ctx.cancel.check()?;
-                let robot = [linspace(r1, n, i), linspace(r2, n, k)];
-                let q = [s[0] * robot[0], s[1] * robot[1]];
-                let reach = ankle.reach(q).map_err(|e| Problem::invalid("/range", e.to_string()))?;
-                let (name, sliders, det) = match reach {
-                    AnkleReach::Reachable { sliders_m, det_jacobian } => {
-                        ("reachable", Some(sliders_m), Some(det_jacobian))
-                    }
-                    AnkleReach::OutsideTravel { sliders_m, det_jacobian } => {
-                        ("outside_travel", Some(sliders_m), Some(det_jacobian))
-                    }
-                    AnkleReach::Singular { .. } => ("singular", None, None),
-                    AnkleReach::NoAssembly { .. } => ("no_assembly", None, None),
-                };
-                let cap = match (motor, sliders) {
-                    (Some(m), Some(_)) => ankle.capability(q, m).ok(),
-                    _ => None,
-                };
-                let signed = |v: [f64; 2]| [s[0] * v[0], s[1] * v[1]];
-                grid.push(AnklePoseOut {
-                    position_rad: robot,
-                    reach: name.into(),
-                    sliders_m: sliders,
-                    det_jacobian: det,
-                    torque_same_nm: cap.map(|c| signed(c.torque_same_nm)),
-                    torque_opposite_nm: cap.map(|c| signed(c.torque_opposite_nm)),
-                    speed_same_radps: cap.map(|c| signed(c.velocity_same_rad_s)),
-                    speed_opposite_radps: cap.map(|c| signed(c.velocity_opposite_rad_s)),
-                });
-            }
-        }
-        out.grid = Some(grid);
+        let poses = sweep_ankle(ankle, resolved.signs, [r1, r2], n, motor, ctx.cancel).map_err(sweep_problem)?;
+        out.grid = Some(poses.iter().map(ankle_pose_out).collect());
         return Ok(out);
     }
 
@@ -687,28 +645,9 @@ pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvalu
     if !(2..=MAX_CURVE_SAMPLES).contains(&n) {
         return Err(Problem::invalid("/samples", format!("{n} samples; give 2 to {MAX_CURVE_SAMPLES}")));
     }
-    let working = match &resolved.drive {
-        Drive::BallScrewKnee(k) => Some(k.working_range()),
-        Drive::LinearLink(l) => {
-            let r = l.joint_range();
-            Some([r.min, r.max])
-        }
-        _ => None,
-    };
-    let range = match (req.range, working) {
+    let range = match (req.range, default_range(&resolved.drive)) {
         (Some(r), _) => check_range("/range", r)?,
-        (None, Some(w)) => {
-            // Open ends at dead centres: step inside by a millionth of the span.
-            let inset = 1e-6 * (w[1] - w[0]);
-            let open = |end: RangeEnd| if end == RangeEnd::DeadCentre { inset } else { 0.0 };
-            match &resolved.drive {
-                Drive::LinearLink(l) => {
-                    let r = l.joint_range();
-                    [r.min + open(r.min_end), r.max - open(r.max_end)]
-                }
-                _ => [w[0] + inset, w[1] - inset],
-            }
-        }
+        (None, Some(r)) => r,
         (None, None) => {
             return Err(Problem::invalid(
                 "/range",
@@ -716,65 +655,45 @@ pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvalu
             ));
         }
     };
-    let mut curve = DriveCurve {
-        positions: Vec::with_capacity(n),
-        actuator_positions: Vec::with_capacity(n),
-        ratio: Vec::with_capacity(n),
-        outside_travel: Vec::with_capacity(n),
-        max_joint_effort: limits.map(|_| Vec::with_capacity(n)),
-        max_joint_speed: limits.and_then(|(_, s)| s).map(|_| Vec::with_capacity(n)),
-        lever_arm_m: None,
-        stiffness_nm_per_rad: None,
-        spring_limited_torque_nm: None,
-        lever_arm_peak: None,
-        working_range: working,
-    };
-    let mut act = [ActuatorState::default()];
-    let mut joint = [JointState::default()];
-    for k in 0..n {
-        ctx.cancel.check()?;
-        let q = linspace(range, n, k);
-        let unit = JointState { position: q, velocity: 1.0, effort: 0.0 };
-        resolved.to_actuators(&[unit], &mut act).map_err(|e| Problem::invalid("/range", e.to_string()))?;
-        let ratio = act[0].velocity;
-        curve.positions.push(q);
-        curve.actuator_positions.push(act[0].position);
-        curve.ratio.push(ratio);
-        curve.outside_travel.push(act[0].limits.travel);
-        if let Some((effort, speed)) = limits {
-            resolved
-                .drive
-                .joint_side_to(&[q], &[ActuatorLoad { velocity: 0.0, effort }], &mut joint)
-                .map_err(|e| Problem::invalid("/range", e.to_string()))?;
-            if let Some(v) = curve.max_joint_effort.as_mut() {
-                v.push(joint[0].effort.abs());
-            }
-            if let (Some(v), Some(s)) = (curve.max_joint_speed.as_mut(), speed) {
-                v.push(s / ratio.abs());
-            }
-        }
-    }
-    if let Drive::BallScrewKnee(knee) = &resolved.drive {
-        // The knee's own curve for the spring and stiffness; the motor
-        // limits only scale its torque and speed columns, which come from
-        // the generic maps above.
-        let points = knee
-            .curve(MotorLimits { torque_nm: 1.0, speed_rad_s: 1.0 }, range, n)
-            .map_err(|e| Problem::invalid("/range", e.to_string()))?;
-        curve.lever_arm_m = Some(points.iter().map(|p| p.lever_arm_m).collect());
-        curve.stiffness_nm_per_rad = Some(points.iter().map(|p| p.stiffness_nm_per_rad).collect());
-        curve.spring_limited_torque_nm = Some(points.iter().map(|p| p.spring_limited_torque_nm).collect());
-        let peak = knee.max_lever_arm();
-        curve.lever_arm_peak = Some([peak.position_rad, peak.lever_arm_m]);
-    }
-    if curve.max_joint_speed.as_ref().is_some_and(|v| v.iter().any(|x| !x.is_finite())) {
-        return Err(Problem::invalid(
-            "/range",
-            "the ratio vanishes inside the range (a dead centre): the joint speed is unbounded there",
-        ));
-    }
-    out.curve = Some(curve);
+    let c = sweep_curve(&resolved, range, n, limits, ctx.cancel).map_err(sweep_problem)?;
+    let knee = c.knee;
+    out.curve = Some(DriveCurve {
+        positions: c.positions,
+        actuator_positions: c.actuator_positions,
+        ratio: c.ratio,
+        outside_travel: c.outside_travel,
+        max_joint_effort: c.max_joint_effort,
+        max_joint_speed: c.max_joint_speed,
+        lever_arm_peak: knee.as_ref().map(|k| k.lever_arm_peak),
+        lever_arm_m: knee.as_ref().map(|k| k.lever_arm_m.clone()),
+        stiffness_nm_per_rad: knee.as_ref().map(|k| k.stiffness_nm_per_rad.clone()),
+        spring_limited_torque_nm: knee.map(|k| k.spring_limited_torque_nm),
+        working_range: c.working_range,
+    });
     Ok(out)
+}
+
+/// One pose of the ankle's grid on the wire.
+fn ankle_pose_out(p: &crate::actuation::drive_sweep::AnklePose) -> AnklePoseOut {
+    let (name, sliders, det) = match p.reach {
+        AnkleReach::Reachable { sliders_m, det_jacobian } => ("reachable", Some(sliders_m), Some(det_jacobian)),
+        AnkleReach::OutsideTravel { sliders_m, det_jacobian } => {
+            ("outside_travel", Some(sliders_m), Some(det_jacobian))
+        }
+        AnkleReach::Singular { .. } => ("singular", None, None),
+        AnkleReach::NoAssembly { .. } => ("no_assembly", None, None),
+    };
+    let cap = p.capability;
+    AnklePoseOut {
+        position_rad: p.position_rad,
+        reach: name.into(),
+        sliders_m: sliders,
+        det_jacobian: det,
+        torque_same_nm: cap.map(|c| c.torque_same_nm),
+        torque_opposite_nm: cap.map(|c| c.torque_opposite_nm),
+        speed_same_radps: cap.map(|c| c.velocity_same_rad_s),
+        speed_opposite_radps: cap.map(|c| c.velocity_opposite_rad_s),
+    }
 }
 
 #[cfg(test)]

@@ -1,26 +1,19 @@
 //! `POST /v1/actuators/size`: every joint's torque, speed and power along a
 //! motion, carried through its drive to its actuator and held against the
-//! actuator's ratings ([`crate::actuation::sizing`]), with a verdict, a
-//! margin and a reason per check, and the lightest catalogue actuator that
-//! passes.
+//! actuator's ratings, with a verdict, a margin and a reason per check, and
+//! the lightest catalogue actuator that passes.
 //!
 //! Pipeline: the motion (a gait plan or a joint trajectory) → inverse
 //! dynamics (joint efforts) — or joint loads given directly (a paper's,
-//! a simulation's) — → per joint group, the drive's joint → actuator map
-//! at every sample → the sizing checks. The drive is mapped
-//! once; every candidate of the recommendation is sized on the same
-//! actuator series.
-//!
-//! Which actuators fit which drive: a linear actuator needs a
-//! `linear_link`; a joint drive (rated at the joint, Zhu & Thomas 2023 Table 2)
-//! needs `direct`; a servo or motor fits any rotary drive.
-//!
-//! Recommendation: the lightest passing catalogue actuator of known mass
-//! (actuators without a published mass, like the FORREST joint drives,
-//! are not ranked). Groups come back in request order.
+//! a simulation's) — → [`crate::actuation::group_sizing`] (joint groups
+//! through their drives, the sizing checks, the recommendation, the
+//! totals). This module reads and checks the request, naming the field,
+//! and maps the result to the reply ([`sizing_response`], which the
+//! parallelogram's gait and turn share). Groups come back in request
+//! order.
 
-use super::cancel::Cancel;
-use super::drives::{ActuatorRef, DriveSpec, ResolvedDrive, kind_fits};
+use super::catalog::catalog;
+use super::drives::{ActuatorRef, DriveSpec};
 use super::dynamics::{ContactIn, UnrealisableOut, gravity, solve_dynamics, unrealisable_reason};
 use super::gait::GaitPlanRequest;
 use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
@@ -28,9 +21,12 @@ use super::memory::Work;
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
 use super::{Ctx, Warning};
-use crate::actuation::catalog::{Actuator, catalog};
-use crate::actuation::sizing::{CheckKind, SizingReport, SizingSettings, Verdict, envelope_points, size};
-use crate::actuation::{ActuatorState, Drive, EffortKind, JointState};
+use crate::actuation::EffortKind;
+use crate::actuation::group_sizing::{
+    GroupError, GroupSpec, GroupsSized, JointLoads, SizeGroupsError, Walk, actuator_fits, energy_totals, group_columns,
+    size_groups,
+};
+use crate::actuation::sizing::{CheckKind, SizingReport, SizingSettings, Verdict, envelope_points};
 use crate::model::JointKind;
 use serde::{Deserialize, Serialize};
 
@@ -293,14 +289,6 @@ fn verdict_name(v: Verdict) -> &'static str {
     }
 }
 
-/// A joint group mapped through its drive: the actuator series.
-struct Mapped {
-    /// Per actuator: effort, speed.
-    effort: Vec<Vec<f64>>,
-    speed: Vec<Vec<f64>>,
-    limit_samples: usize,
-}
-
 fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: (&str, &str)) -> ActuatorReportOut {
     ActuatorReportOut {
         checks: r
@@ -314,10 +302,10 @@ fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: (&str, &str)) -> 
                 margin: c.margin,
                 worst_t_s: c.worst_sample.map(|k| k as f64 * dt),
                 worst_speed: c.worst_sample.and_then(|k| speed.get(k)).map(|w| w.abs()),
-                unit: match c.kind.name() {
-                    "speed" => units.1.into(),
-                    "duty_cycle" => "fraction".into(),
-                    _ => units.0.into(),
+                unit: match c.kind {
+                    CheckKind::Speed => units.1.into(),
+                    CheckKind::DutyCycle => "fraction".into(),
+                    CheckKind::Peak | CheckKind::Rms | CheckKind::TorqueSpeed | CheckKind::Holding => units.0.into(),
                 },
                 reason: c.reason.clone(),
             })
@@ -336,69 +324,177 @@ fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: (&str, &str)) -> 
     }
 }
 
-/// Sizes every actuator of a group; the overall verdict and the smallest margin.
-fn size_group(a: &Actuator, mapped: &Mapped, settings: &SizingSettings) -> (Vec<SizingReport>, Verdict, Option<f64>) {
-    let reports: Vec<SizingReport> =
-        mapped.effort.iter().zip(&mapped.speed).map(|(e, s)| size(a, e, s, settings)).collect();
-    let fail = reports.iter().any(|r| r.overall == Verdict::Fail) || mapped.limit_samples > 0;
-    let margin = reports.iter().filter_map(|r| r.margin).reduce(f64::min);
-    (reports, if fail { Verdict::Fail } else { Verdict::Pass }, margin)
+/// The safety factor (default 1.5) and supply voltage of a sizing, checked;
+/// problems point under `at` (`""` for a sizing request itself).
+pub(crate) fn check_settings(safety_factor: Option<f64>, supply_v: Option<f64>, at: &str) -> Result<f64, Problem> {
+    let sf = safety_factor.unwrap_or(DEFAULT_SAFETY_FACTOR);
+    if !(sf.is_finite() && sf >= 1.0) {
+        return Err(Problem::invalid(format!("{at}/safety_factor"), "must be a finite number ≥ 1 (1 = no margin)"));
+    }
+    if let Some(v) = supply_v
+        && !(v.is_finite() && v > 0.0)
+    {
+        return Err(Problem::invalid(format!("{at}/supply_v"), "must be a finite number > 0 (V)"));
+    }
+    Ok(sf)
 }
 
-/// A sentence on a group's verdict: the binding check of the worst report.
-fn reason(a: &Actuator, reports: &[SizingReport], verdict: Verdict, mapped: &Mapped, dt: f64) -> String {
-    let checks = || reports.iter().flat_map(|r| &r.checks);
-    let mut s = if verdict == Verdict::Pass || checks().all(|c| c.verdict != Verdict::Fail) {
-        let tightest = checks()
-            .filter(|c| c.margin.is_some())
-            .min_by(|x, y| x.margin.unwrap_or(f64::INFINITY).total_cmp(&y.margin.unwrap_or(f64::INFINITY)));
-        match tightest {
-            Some(c) if verdict == Verdict::Pass => format!(
-                "{} passes; the tightest check is {} with margin ×{:.2}",
-                a.name(),
-                c.kind.name(),
-                c.margin.unwrap_or(0.0)
-            ),
-            _ if verdict == Verdict::Pass => format!("{} passes every rated check", a.name()),
-            _ => format!("{} fails", a.name()),
+/// A group's joints that do not fit its drive, at `/joints/{i}` (`at`).
+fn group_problem(e: GroupError, at: &str, spec: &DriveSpec, names: &[String], joints: &[String]) -> Problem {
+    let name = |index: usize| joints.get(index).map_or("", String::as_str);
+    match e {
+        GroupError::JointCount { need, given } => Problem::invalid(
+            format!("{at}/joints"),
+            format!("a {} drive moves {need} joint(s); {given} given", spec.type_name()),
+        ),
+        GroupError::UnknownJoint { index } => Problem::invalid(
+            format!("{at}/joints/{index}"),
+            format!("no joint '{}'; the joints are {names:?}", name(index)),
+        ),
+        GroupError::SizedTwice { index } => {
+            Problem::invalid(format!("{at}/joints/{index}"), format!("joint '{}' is sized twice", name(index)))
         }
-    } else {
-        // Name every failing check; explain the most telling one: a speed
-        // or peak shortfall says more than the torque–speed sample it causes.
-        let mut failing: Vec<_> = checks().filter(|c| c.verdict == Verdict::Fail).collect();
-        let rank = |k: CheckKind| {
-            [CheckKind::Speed, CheckKind::Peak, CheckKind::Rms, CheckKind::TorqueSpeed]
-                .iter()
-                .position(|&x| x == k)
-                .unwrap_or(4)
+        GroupError::WrongJointKind { index, prismatic } => Problem::invalid(
+            format!("{at}/drive"),
+            format!(
+                "joint '{}' is {}; this drive moves a {} joint",
+                name(index),
+                if prismatic { "prismatic" } else { "revolute" },
+                if prismatic { "revolute" } else { "prismatic" }
+            ),
+        ),
+    }
+}
+
+/// What a sizing reply is made of: the groups as sized and what they were sized on.
+pub(crate) struct SizingReply<'a> {
+    /// The joint names: the loads' columns.
+    pub names: &'a [String],
+    /// Per group, its drive's wire name.
+    pub drive_names: &'a [&'static str],
+    /// The groups.
+    pub groups: &'a [GroupSpec],
+    /// The loads they were sized on.
+    pub loads: &'a JointLoads<'a>,
+    /// The result.
+    pub sized: GroupsSized<'a>,
+    /// The safety factor and supply voltage used.
+    pub settings: SizingSettings,
+    /// Whether to include the per-sample series.
+    pub series: bool,
+    /// The robot's mass (kg), with a model.
+    pub mass: Option<f64>,
+    /// What was walked, for a plan.
+    pub walk: Option<Walk>,
+    /// Gravity (m/s²).
+    pub g: f64,
+    /// The samples the feet cannot carry as planned.
+    pub unrealisable: Vec<UnrealisableOut>,
+}
+
+/// The reply of a sizing: per group its reports, verdict, reason and
+/// recommendation; the totals and the warnings.
+pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
+    let (n, dt, supply_v, series) = (r.loads.samples, r.loads.dt, r.settings.supply_v, r.series);
+    let mut joints = Vec::with_capacity(r.groups.len());
+    for (i, (g, res)) in r.groups.iter().zip(r.sized.groups).enumerate() {
+        let linear = g.drive.drive.actuator_effort() == EffortKind::Force;
+        let units = if linear { ("N", "m/s") } else { ("N·m", "rad/s") };
+        let (reports, verdict) = match &res.sizing {
+            Some(s) => (
+                s.reports.iter().zip(&res.mapped.speed).map(|(x, w)| report_out(x, w, dt, units)).collect(),
+                verdict_name(s.verdict),
+            ),
+            None => (Vec::new(), "not_sized"),
         };
-        failing.sort_by_key(|c| rank(c.kind));
-        failing.dedup_by_key(|c| c.kind);
-        let names: Vec<&str> = failing.iter().map(|c| c.kind.name()).collect();
-        let c = failing[0];
-        let at = c.worst_sample.map_or(String::new(), |k| format!(" at t = {:.3} s", k as f64 * dt));
-        format!("{} fails {}; {}{at}: {}", a.name(), names.join(", "), c.kind.name(), c.reason)
+        let actuator = g.actuator.as_ref().map(|a| ActuatorUsed {
+            id: a.id().into(),
+            name: a.name().into(),
+            mass_kg: a.mass_kg(),
+            kind: a.kind().name().into(),
+            rating_supply_v: a.rating_for(supply_v).and_then(|x| x.supply_v),
+            envelope: envelope_points(a, supply_v),
+            continuous_effort: a.rotary().and_then(|x| x.continuous_torque_nm),
+        });
+        joints.push(JointSizingOut {
+            joints: g.columns.iter().map(|&j| r.names[j].clone()).collect(),
+            drive: r.drive_names[i].into(),
+            actuator_units: [units.0.into(), units.1.into()],
+            actuator,
+            reports,
+            verdict: verdict.into(),
+            reason: res.reason,
+            drive_limit_samples: res.mapped.limit_samples,
+            recommendation: res.recommendation.map(|x| RecommendationOut {
+                id: x.actuator.id().into(),
+                name: x.actuator.name().into(),
+                mass_kg: x.actuator.mass_kg(),
+                margin: x.margin,
+            }),
+            joint_effort: series.then(|| g.columns.iter().map(|&j| r.loads.effort_of(j)).collect()),
+            joint_speed: series.then(|| g.columns.iter().map(|&j| r.loads.speed_of(j)).collect()),
+            actuator_effort: series.then(|| res.mapped.effort.clone()),
+            actuator_speed: series.then_some(res.mapped.speed),
+        });
+    }
+    let verdict = match r.sized.verdict {
+        None => "not_sized",
+        Some(Verdict::Fail) => "fail",
+        Some(Verdict::Pass | Verdict::NotRated) => "pass",
     };
-    if mapped.limit_samples > 0 {
-        s.push_str(&format!(
-            "; the drive's own parts are out of range (travel or spring force) on {} samples",
-            mapped.limit_samples
+    let mut warnings = Vec::new();
+    if let Some(v) = supply_v {
+        for (i, g) in r.groups.iter().enumerate() {
+            if let Some(a) = &g.actuator
+                && a.rotary().is_some()
+                && a.rating_at(v).is_none()
+            {
+                let used = a.rating_for(Some(v)).and_then(|x| x.supply_v);
+                warnings.push(Warning::at(
+                    "no_rating_at_supply_voltage",
+                    format!("/joints/{i}/actuator"),
+                    format!(
+                        "{} has no rating at {v} V; its {} rating was used",
+                        a.name(),
+                        used.map_or("only".to_string(), |u| format!("{u} V"))
+                    ),
+                ));
+            }
+        }
+    }
+    if !r.unrealisable.is_empty() {
+        warnings.push(Warning::general(
+            "unrealisable_samples",
+            format!(
+                "the feet cannot carry the motion as planned on {} of {n} samples; the torques there are what the plan would need",
+                r.unrealisable.len()
+            ),
         ));
     }
-    s
+    let energy = r.sized.energy;
+    let totals = energy_totals(energy, r.walk, r.mass, r.g);
+    SizingResponse {
+        safety_factor: r.settings.safety_factor,
+        supply_v,
+        samples: n,
+        dt_s: dt,
+        joints,
+        verdict: verdict.into(),
+        energy_j: energy,
+        energy_per_step_j: totals.per_step,
+        energy_per_metre_j: totals.per_metre,
+        cost_of_transport: totals.cost_of_transport,
+        mass_kg: r.mass,
+        steps: r.walk.map(|w| w.steps),
+        distance_m: r.walk.map(|w| w.distance_m),
+        unrealisable: r.unrealisable,
+        warnings,
+    }
 }
 
 /// Sizes the actuators of a plan, a trajectory or given joint loads.
 pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, Problem> {
-    let sf = req.safety_factor.unwrap_or(DEFAULT_SAFETY_FACTOR);
-    if !(sf.is_finite() && sf >= 1.0) {
-        return Err(Problem::invalid("/safety_factor", "must be a finite number ≥ 1 (1 = no margin)"));
-    }
-    if let Some(v) = req.supply_v
-        && !(v.is_finite() && v > 0.0)
-    {
-        return Err(Problem::invalid("/supply_v", "must be a finite number > 0 (V)"));
-    }
+    let sf = check_settings(req.safety_factor, req.supply_v, "")?;
     let g = gravity(req.gravity_mps2)?;
     let params = req.contact.unwrap_or_default().params("/contact")?;
     // The reply's series per sample: each sized joint's effort and speed,
@@ -453,176 +549,69 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
     }
     // Resolve every group before the dynamics: bad input fails fast.
     let mut seen = vec![false; names.len()];
-    let mut resolved = Vec::with_capacity(groups.len());
+    let mut specs = Vec::with_capacity(groups.len());
+    let mut drive_names = Vec::with_capacity(groups.len());
     for (i, gin) in groups.iter().enumerate() {
         let at = format!("/joints/{i}");
         let spec = gin.drive.clone().unwrap_or(DriveSpec::Direct { mounting_offset_rad: 0.0 });
         let drive = spec.resolve(&format!("{at}/drive"))?;
-        let need = drive.drive.joint_count();
-        if gin.joints.len() != need {
-            return Err(Problem::invalid(
-                format!("{at}/joints"),
-                format!("a {} drive moves {need} joint(s); {} given", spec.type_name(), gin.joints.len()),
-            ));
-        }
-        let mut columns = Vec::with_capacity(need);
-        for (k, name) in gin.joints.iter().enumerate() {
-            let j = names.iter().position(|n| n == name).ok_or_else(|| {
-                Problem::invalid(format!("{at}/joints/{k}"), format!("no joint '{name}'; the joints are {names:?}"))
-            })?;
-            if std::mem::replace(&mut seen[j], true) {
-                return Err(Problem::invalid(format!("{at}/joints/{k}"), format!("joint '{name}' is sized twice")));
-            }
-            if let Some(p) = prismatic.as_ref().map(|p| p[j])
-                && p != (drive.drive.joint_effort() == EffortKind::Force)
-            {
-                return Err(Problem::invalid(
-                    format!("{at}/drive"),
-                    format!(
-                        "joint '{name}' is {}; this drive moves a {} joint",
-                        if p { "prismatic" } else { "revolute" },
-                        if p { "revolute" } else { "prismatic" }
-                    ),
-                ));
-            }
-            columns.push(j);
-        }
+        let columns = group_columns(&names, prismatic.as_deref(), &drive.drive, &gin.joints, &mut seen)
+            .map_err(|e| group_problem(e, &at, &spec, &names, &gin.joints))?;
         let actuator = match &gin.actuator {
             Some(a) => {
                 let a = a.resolve(&format!("{at}/actuator"))?;
-                kind_fits(a.kind(), &drive.drive).map_err(|e| Problem::invalid(format!("{at}/actuator"), e))?;
+                actuator_fits(a.kind(), &drive.drive).map_err(|e| Problem::invalid(format!("{at}/actuator"), e))?;
                 Some(a)
             }
             None => None,
         };
-        resolved.push((spec, drive, columns, actuator));
+        drive_names.push(spec.type_name());
+        specs.push(GroupSpec { drive, columns, actuator });
     }
 
-    let (loads, mass, walked, unrealisable) = match source {
+    let (loads, mass, walk, unrealisable) = match source {
         Source::Motion(m) => {
             let d = solve_dynamics(&m, &params, g, ctx.cancel)?;
+            let unrealisable = d
+                .unrealisable
+                .iter()
+                .map(|(k, u)| UnrealisableOut { sample: *k, t_s: *k as f64 * m.dt, reason: unrealisable_reason(u) })
+                .collect();
+            let walk = m.walked.map(|w| Walk { steps: w.steps, distance_m: w.distance_m });
             let loads = Given { names, n: m.samples(), dt: m.dt, q: m.q, qd: m.qd, tau: d.tau };
-            (loads, Some(m.model.total_mass()), m.walked, d.unrealisable)
+            (loads, Some(m.model.total_mass()), walk, unrealisable)
         }
         Source::Given(l) => (l, None, None, Vec::new()),
     };
-    let (n, nq, dt) = (loads.n, loads.names.len(), loads.dt);
-    let settings = SizingSettings { safety_factor: sf, supply_v: req.supply_v, dt };
-    let recommend = req.recommend.unwrap_or(true);
-    let mut out_groups = Vec::with_capacity(resolved.len());
-    let mut energy = 0.0;
-    let mut verdicts = Vec::new();
-    for (i, (spec, drive, columns, actuator)) in resolved.iter().enumerate() {
-        ctx.cancel.check()?;
-        let mapped = map_group(drive, columns, &loads.q, &loads.qd, &loads.tau, nq, n, dt)
-            .map_err(|e| Problem::invalid(format!("/joints/{i}/drive"), e))?;
-        let linear = drive.drive.actuator_effort() == EffortKind::Force;
-        let units = if linear { ("N", "m/s") } else { ("N·m", "rad/s") };
-        let (mut reports, mut verdict, mut why) = (Vec::new(), "not_sized".to_string(), String::new());
-        let used = actuator.as_ref().map(|a| {
-            let (r, v, _) = size_group(a, &mapped, &settings);
-            energy += r.iter().map(|r| r.energy).sum::<f64>();
-            verdicts.push(v);
-            why = reason(a, &r, v, &mapped, dt);
-            verdict = verdict_name(v).into();
-            reports = r.iter().zip(&mapped.speed).map(|(r, w)| report_out(r, w, dt, units)).collect();
-            ActuatorUsed {
-                id: a.id().into(),
-                name: a.name().into(),
-                mass_kg: a.mass_kg(),
-                kind: a.kind().name().into(),
-                rating_supply_v: a.rating_for(req.supply_v).and_then(|r| r.supply_v),
-                envelope: envelope_points(a, req.supply_v),
-                continuous_effort: a.rotary().and_then(|r| r.continuous_torque_nm),
-            }
-        });
-        let recommendation = if recommend { recommend_for(&drive.drive, &mapped, &settings, ctx.cancel) } else { None };
-        ctx.cancel.check()?;
-        if actuator.is_none() {
-            why = match &recommendation {
-                Some(r) => format!("no actuator given; the lightest catalogued one that passes is {}", r.name),
-                None if recommend => "no actuator given, and no catalogued one of known mass passes".into(),
-                None => "no actuator given".into(),
-            };
-        }
-        out_groups.push(JointSizingOut {
-            joints: columns.iter().map(|&j| loads.names[j].clone()).collect(),
-            drive: spec.type_name().into(),
-            actuator_units: [units.0.into(), units.1.into()],
-            actuator: used,
-            reports,
-            verdict,
-            reason: why,
-            drive_limit_samples: mapped.limit_samples,
-            recommendation,
-            joint_effort: series
-                .then(|| columns.iter().map(|&j| (0..n).map(|k| loads.tau[k * nq + j]).collect()).collect()),
-            joint_speed: series
-                .then(|| columns.iter().map(|&j| (0..n).map(|k| loads.qd[k * nq + j]).collect()).collect()),
-            actuator_effort: series.then(|| mapped.effort.clone()),
-            actuator_speed: series.then(|| mapped.speed.clone()),
-        });
-    }
-    let verdict = if verdicts.is_empty() {
-        "not_sized"
-    } else if verdicts.contains(&Verdict::Fail) {
-        "fail"
-    } else {
-        "pass"
+    let view = JointLoads {
+        samples: loads.n,
+        joints: loads.names.len(),
+        dt: loads.dt,
+        q: &loads.q,
+        qd: &loads.qd,
+        tau: &loads.tau,
     };
-    let per = |x: Option<f64>| x.filter(|&x| x > 0.0).map(|x| energy / x);
-    let mut warnings = Vec::new();
-    if let Some(v) = req.supply_v {
-        for (i, (_, _, _, a)) in resolved.iter().enumerate() {
-            if let Some(a) = a
-                && a.rotary().is_some()
-                && a.rating_at(v).is_none()
-            {
-                let used = a.rating_for(Some(v)).and_then(|r| r.supply_v);
-                warnings.push(Warning::at(
-                    "no_rating_at_supply_voltage",
-                    format!("/joints/{i}/actuator"),
-                    format!(
-                        "{} has no rating at {v} V; its {} rating was used",
-                        a.name(),
-                        used.map_or("only".to_string(), |u| format!("{u} V"))
-                    ),
-                ));
-            }
+    let settings = SizingSettings { safety_factor: sf, supply_v: req.supply_v, dt: loads.dt };
+    let candidates = req.recommend.unwrap_or(true).then(catalog);
+    let sized = size_groups(&specs, &view, &settings, candidates, ctx.cancel).map_err(|e| match e {
+        SizeGroupsError::Drive { group, error } => {
+            Problem::invalid(format!("/joints/{group}/drive"), error.to_string())
         }
-    }
-    if !unrealisable.is_empty() {
-        warnings.push(Warning::general(
-            "unrealisable_samples",
-            format!(
-                "the feet cannot carry the motion as planned on {} of {n} samples; the torques there are what the plan would need",
-                unrealisable.len()
-            ),
-        ));
-    }
-    Ok(SizingResponse {
-        safety_factor: sf,
-        supply_v: req.supply_v,
-        samples: n,
-        dt_s: dt,
-        joints: out_groups,
-        verdict: verdict.into(),
-        energy_j: energy,
-        energy_per_step_j: per(walked.map(|w| w.steps as f64)),
-        energy_per_metre_j: per(walked.map(|w| w.distance_m)),
-        cost_of_transport: walked
-            .zip(mass)
-            .filter(|(w, m)| w.distance_m > 0.0 && g > 0.0 && *m > 0.0)
-            .map(|(w, m)| energy / (m * g * w.distance_m)),
-        mass_kg: mass,
-        steps: walked.map(|w| w.steps),
-        distance_m: walked.map(|w| w.distance_m),
-        unrealisable: unrealisable
-            .iter()
-            .map(|(k, u)| UnrealisableOut { sample: *k, t_s: *k as f64 * dt, reason: unrealisable_reason(u) })
-            .collect(),
-        warnings,
-    })
+        SizeGroupsError::Cancelled => super::cancel::cancelled(),
+    })?;
+    Ok(sizing_response(SizingReply {
+        names: &loads.names,
+        drive_names: &drive_names,
+        groups: &specs,
+        loads: &view,
+        sized,
+        settings,
+        series,
+        mass,
+        walk,
+        g,
+        unrealisable,
+    }))
 }
 
 /// Where the joint loads come from.
@@ -692,70 +681,11 @@ fn given(l: &JointLoadsIn) -> Result<Given, Problem> {
     })
 }
 
-/// The drive's joint → actuator map at every sample.
-#[allow(clippy::too_many_arguments)] // the motion's arrays, the joint columns and the sampling
-fn map_group(
-    drive: &ResolvedDrive,
-    columns: &[usize],
-    q: &[f64],
-    qd: &[f64],
-    tau: &[f64],
-    nq: usize,
-    n: usize,
-    dt: f64,
-) -> Result<Mapped, String> {
-    let count = columns.len();
-    let mut mapped = Mapped {
-        effort: vec![Vec::with_capacity(n); count],
-        speed: vec![Vec::with_capacity(n); count],
-        limit_samples: 0,
-    };
-    let mut joints = [JointState::default(); 2];
-    let mut act = [ActuatorState::default(); 2];
-    for k in 0..n {
-        for (c, &j) in columns.iter().enumerate() {
-            let i = k * nq + j;
-            joints[c] = JointState { position: q[i], velocity: qd[i], effort: tau[i] };
-        }
-        drive
-            .to_actuators(&joints[..count], &mut act[..count])
-            .map_err(|e| format!("at t = {:.3} s (sample {k}): {e}", k as f64 * dt))?;
-        if act[..count].iter().any(|a| a.limits.any()) {
-            mapped.limit_samples += 1;
-        }
-        for (c, a) in act[..count].iter().enumerate() {
-            mapped.effort[c].push(a.effort);
-            mapped.speed[c].push(a.velocity);
-        }
-    }
-    Ok(mapped)
-}
-
-/// The lightest catalogue actuator of known mass that fits the drive and
-/// passes (actuators of unknown mass, like the FORREST joint drives, are
-/// not ranked). Stops early once `cancel` is set (the caller then returns
-/// the cancelled problem).
-fn recommend_for(
-    drive: &Drive,
-    mapped: &Mapped,
-    settings: &SizingSettings,
-    cancel: &Cancel,
-) -> Option<RecommendationOut> {
-    catalog()
-        .iter()
-        .take_while(|_| !cancel.is_cancelled())
-        .filter(|a| a.mass_kg().is_some() && kind_fits(a.kind(), drive).is_ok())
-        .filter_map(|a| {
-            let (_, v, margin) = size_group(a, mapped, settings);
-            (v == Verdict::Pass).then_some((a, margin))
-        })
-        .min_by(|(a, _), (b, _)| a.mass_kg().unwrap_or(0.0).total_cmp(&b.mass_kg().unwrap_or(0.0)))
-        .map(|(a, margin)| RecommendationOut { id: a.id().into(), name: a.name().into(), mass_kg: a.mass_kg(), margin })
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::actuation::group_sizing::{MappedGroup, recommend};
+    use crate::cancel::Cancel;
 
     fn walk() -> serde_json::Value {
         serde_json::json!({
@@ -845,13 +775,16 @@ mod tests {
     fn recommendation_is_the_lightest_that_passes() {
         let settings = SizingSettings { safety_factor: 1.0, supply_v: Some(6.0), dt: 0.01 };
         let direct = DriveSpec::Direct { mounting_offset_rad: 0.0 }.resolve("").unwrap().drive;
-        let series = |e: f64| Mapped { effort: vec![vec![e; 10]], speed: vec![vec![0.0; 10]], limit_samples: 0 };
-        assert_eq!(recommend_for(&direct, &series(0.02), &settings, Cancel::never()).unwrap().id, "hitec_hs82mg");
-        assert_eq!(recommend_for(&direct, &series(0.5), &settings, Cancel::never()).unwrap().id, "hitec_hs645mg");
+        let series = |e: f64| MappedGroup { effort: vec![vec![e; 10]], speed: vec![vec![0.0; 10]], limit_samples: 0 };
+        let pick = |d: &crate::actuation::Drive, e: f64| {
+            recommend(catalog(), d, &series(e), &settings, Cancel::never()).map(|r| r.actuator.id())
+        };
+        assert_eq!(pick(&direct, 0.02), Some("hitec_hs82mg"));
+        assert_eq!(pick(&direct, 0.5), Some("hitec_hs645mg"));
         let link =
             DriveSpec::LinearLink { geometry: None, stroke_m: None, efficiency: None }.resolve("").unwrap().drive;
-        assert_eq!(recommend_for(&link, &series(12.0), &settings, Cancel::never()).unwrap().id, "actuonix_l12_100_50");
-        assert!(recommend_for(&direct, &series(1e4), &settings, Cancel::never()).is_none());
+        assert_eq!(pick(&link, 12.0), Some("actuonix_l12_100_50"));
+        assert_eq!(pick(&direct, 1e4), None);
     }
 
     /// A supply voltage the actuator is not rated at: its strongest rating
