@@ -124,6 +124,37 @@ impl Quantity {
         }
     }
 
+    /// The inputs of a configuration this quantity follows from, when it is
+    /// not an input itself (eqs 43, 45, 48: α from the CoG's target x_T, β
+    /// from x_P, v_L from v_Z, v_P from y_P and v_Z).
+    pub fn follows_from(self) -> &'static [Quantity] {
+        match self {
+            Quantity::Alpha => &[Quantity::XT],
+            Quantity::Beta => &[Quantity::XP],
+            Quantity::VL => &[Quantity::VZ],
+            Quantity::VP => &[Quantity::YP, Quantity::VZ],
+            Quantity::XP
+            | Quantity::YP
+            | Quantity::VZ
+            | Quantity::XT
+            | Quantity::Slope
+            | Quantity::StepLength
+            | Quantity::StepHeight
+            | Quantity::BaseHeight
+            | Quantity::Steps
+            | Quantity::PhaseDuration
+            | Quantity::Dt
+            | Quantity::TurnAngle
+            | Quantity::TurnDuration
+            | Quantity::RampTime
+            | Quantity::Track
+            | Quantity::PadRadius
+            | Quantity::Friction
+            | Quantity::YawInertia
+            | Quantity::SoleWidth => &[],
+        }
+    }
+
     /// The SI unit: `"rad"` for angles, `"s"` for times, `""` for counts
     /// and μ, `"kg·m²"` for inertia, `"m"` otherwise.
     pub fn unit(self) -> &'static str {
@@ -137,12 +168,101 @@ impl Quantity {
     }
 }
 
+/// A parameter of the model ([`super::ParallelogramParams`]), as a
+/// [`ParameterProblem`] names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum ModelField {
+    /// n, the ankle pivot's height above its sole centre (`dimensions/n`).
+    DimensionN,
+    /// h, the ankle pivot's offset along x (`dimensions/h`).
+    DimensionH,
+    /// l, the rocker-lever length (`dimensions/l`).
+    DimensionL,
+    /// A foot's CoG behind its ankle pivot (`cog_offsets/ch_x`).
+    CogChX,
+    /// A foot's CoG below its ankle pivot (`cog_offsets/ch_y`).
+    CogChY,
+    /// U's CoG behind its top pivot (`cog_offsets/u_x`).
+    CogUX,
+    /// U's CoG below its top pivot (`cog_offsets/u_y`).
+    CogUY,
+    /// The base's CoG behind point Z (`cog_offsets/z_x`).
+    CogZX,
+    /// The base's CoG below point Z (`cog_offsets/z_y`).
+    CogZY,
+    /// H's CoG behind point Z (`cog_offsets/h_x`).
+    CogHX,
+    /// H's CoG above point Z (`cog_offsets/h_y`).
+    CogHY,
+    /// CH_L's mass (`masses/ch_l`).
+    MassChL,
+    /// N_L's mass (`masses/n_l`).
+    MassNL,
+    /// U_L's mass (`masses/u_l`).
+    MassUL,
+    /// Z's mass (`masses/z`).
+    MassZ,
+    /// H's mass (`masses/h`).
+    MassH,
+    /// U_P's mass (`masses/u_p`).
+    MassUP,
+    /// N_P's mass (`masses/n_p`).
+    MassNP,
+    /// CH_P's mass (`masses/ch_p`).
+    MassChP,
+    /// A condition on the masses together (the total, B) (`masses`).
+    Masses,
+    /// The least α and β (`angle_range/0`).
+    AngleMin,
+    /// The greatest α and β (`angle_range/1`).
+    AngleMax,
+    /// The least v_L and v_P (`stroke_range/0`).
+    StrokeMin,
+    /// The greatest v_L and v_P (`stroke_range/1`).
+    StrokeMax,
+    /// A sole's length along x (`sole_length`).
+    SoleLength,
+}
+
+impl ModelField {
+    /// Its path in the parameters (`"dimensions/l"`, `"masses/ch_l"`,
+    /// `"stroke_range/1"`, `"masses"` for a condition on several).
+    pub fn path(self) -> &'static str {
+        match self {
+            ModelField::DimensionN => "dimensions/n",
+            ModelField::DimensionH => "dimensions/h",
+            ModelField::DimensionL => "dimensions/l",
+            ModelField::CogChX => "cog_offsets/ch_x",
+            ModelField::CogChY => "cog_offsets/ch_y",
+            ModelField::CogUX => "cog_offsets/u_x",
+            ModelField::CogUY => "cog_offsets/u_y",
+            ModelField::CogZX => "cog_offsets/z_x",
+            ModelField::CogZY => "cog_offsets/z_y",
+            ModelField::CogHX => "cog_offsets/h_x",
+            ModelField::CogHY => "cog_offsets/h_y",
+            ModelField::MassChL => "masses/ch_l",
+            ModelField::MassNL => "masses/n_l",
+            ModelField::MassUL => "masses/u_l",
+            ModelField::MassZ => "masses/z",
+            ModelField::MassH => "masses/h",
+            ModelField::MassUP => "masses/u_p",
+            ModelField::MassNP => "masses/n_p",
+            ModelField::MassChP => "masses/ch_p",
+            ModelField::Masses => "masses",
+            ModelField::AngleMin => "angle_range/0",
+            ModelField::AngleMax => "angle_range/1",
+            ModelField::StrokeMin => "stroke_range/0",
+            ModelField::StrokeMax => "stroke_range/1",
+            ModelField::SoleLength => "sole_length",
+        }
+    }
+}
+
 /// One problem with a model's parameters.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParameterProblem {
-    /// The parameter, as a path (`"dimensions/l"`, `"masses/ch_l"`,
-    /// `"stroke_range/1"`, `"masses"` for a condition on several).
-    pub field: &'static str,
+    /// The parameter.
+    pub field: ModelField,
     /// The value given (for a condition on several fields, the quantity
     /// the condition is on).
     pub value: f64,
@@ -152,7 +272,7 @@ pub struct ParameterProblem {
 
 impl fmt::Display for ParameterProblem {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{} must be {}, got {}", self.field, self.expected, self.value)
+        write!(f, "{} must be {}, got {}", self.field.path(), self.expected, self.value)
     }
 }
 

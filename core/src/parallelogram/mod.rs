@@ -180,7 +180,7 @@ pub mod slope;
 pub mod turn;
 
 pub use cog::{alpha_for_cog, cog_closed_form, cog_height, place_cog};
-pub use error::{ParallelogramError, ParameterProblem, Quantity};
+pub use error::{ModelField, ParallelogramError, ParameterProblem, Quantity};
 pub use forward::{Coordinates, FramePoints, Joint, Part, Pose, SagittalPoint, forward};
 pub use inverse::{FootTarget, alpha_from_beta, alpha_magnitude_from_stroke, check_limits, inverse};
 pub use model::{CogOffsets, Dimensions, MassSums, Masses, ParallelogramModel, ParallelogramParams};

@@ -67,7 +67,7 @@
 //! lift a foot and 50 mm for the legs to tilt (a tilted leg is shorter
 //! vertically by l(1 − cos β): 29 mm at 45°).
 
-use super::error::{ParallelogramError, ParameterProblem};
+use super::error::{ModelField, ParallelogramError, ParameterProblem};
 use crate::actuation::linear_link::L12_STROKE_M;
 use std::f64::consts::{FRAC_PI_2, FRAC_PI_3};
 
@@ -278,57 +278,62 @@ impl ParallelogramModel {
     /// length > 0.
     pub fn new(params: ParallelogramParams) -> Result<ParallelogramModel, ParallelogramError> {
         let mut problems = Vec::new();
-        let mut check = |field: &'static str, value: f64, ok: bool, expected: &'static str| {
+        let mut check = |field: ModelField, value: f64, ok: bool, expected: &'static str| {
             if !(value.is_finite() && ok) {
                 problems.push(ParameterProblem { field, value, expected });
             }
         };
         let Dimensions { n, h, l } = params.dimensions;
-        check("dimensions/n", n, n >= 0.0, "finite and ≥ 0");
-        check("dimensions/h", h, true, "finite");
-        check("dimensions/l", l, l > 0.0, "finite and > 0");
+        check(ModelField::DimensionN, n, n >= 0.0, "finite and ≥ 0");
+        check(ModelField::DimensionH, h, true, "finite");
+        check(ModelField::DimensionL, l, l > 0.0, "finite and > 0");
         let o = params.cog_offsets;
         for (field, value) in [
-            ("cog_offsets/ch_x", o.ch_x),
-            ("cog_offsets/ch_y", o.ch_y),
-            ("cog_offsets/u_x", o.u_x),
-            ("cog_offsets/u_y", o.u_y),
-            ("cog_offsets/z_x", o.z_x),
-            ("cog_offsets/z_y", o.z_y),
-            ("cog_offsets/h_x", o.h_x),
-            ("cog_offsets/h_y", o.h_y),
+            (ModelField::CogChX, o.ch_x),
+            (ModelField::CogChY, o.ch_y),
+            (ModelField::CogUX, o.u_x),
+            (ModelField::CogUY, o.u_y),
+            (ModelField::CogZX, o.z_x),
+            (ModelField::CogZY, o.z_y),
+            (ModelField::CogHX, o.h_x),
+            (ModelField::CogHY, o.h_y),
         ] {
             check(field, value, true, "finite");
         }
         let m = params.masses;
         let mut masses_ok = true;
         for (field, value) in [
-            ("masses/ch_l", m.ch_l),
-            ("masses/n_l", m.n_l),
-            ("masses/u_l", m.u_l),
-            ("masses/z", m.z),
-            ("masses/h", m.h),
-            ("masses/u_p", m.u_p),
-            ("masses/n_p", m.n_p),
-            ("masses/ch_p", m.ch_p),
+            (ModelField::MassChL, m.ch_l),
+            (ModelField::MassNL, m.n_l),
+            (ModelField::MassUL, m.u_l),
+            (ModelField::MassZ, m.z),
+            (ModelField::MassH, m.h),
+            (ModelField::MassUP, m.u_p),
+            (ModelField::MassNP, m.n_p),
+            (ModelField::MassChP, m.ch_p),
         ] {
             masses_ok &= value.is_finite() && value >= 0.0;
             check(field, value, value >= 0.0, "finite and ≥ 0 kg");
         }
         if masses_ok {
             let total = m.total();
-            check("masses", total, total > 0.0, "a total mass > 0 kg");
+            check(ModelField::Masses, total, total > 0.0, "a total mass > 0 kg");
             let b = m.n_l / 2.0 + m.u_l + m.z + m.h + m.u_p + m.n_p / 2.0;
-            check("masses", b, b > 0.0, "such that B = m_NL/2 + m_UL + m_Z + m_H + m_UP + m_NP/2 > 0 kg (eq 67)");
+            check(
+                ModelField::Masses,
+                b,
+                b > 0.0,
+                "such that B = m_NL/2 + m_UL + m_Z + m_H + m_UP + m_NP/2 > 0 kg (eq 67)",
+            );
         }
         let [a0, a1] = params.angle_range;
-        check("angle_range/0", a0, a0 > -FRAC_PI_2 && a0 < FRAC_PI_2, "within (−π/2, π/2) rad");
-        check("angle_range/1", a1, a1 > a0 && a1 < FRAC_PI_2, "above the minimum and below π/2 rad");
+        check(ModelField::AngleMin, a0, a0 > -FRAC_PI_2 && a0 < FRAC_PI_2, "within (−π/2, π/2) rad");
+        check(ModelField::AngleMax, a1, a1 > a0 && a1 < FRAC_PI_2, "above the minimum and below π/2 rad");
         let [s0, s1] = params.stroke_range;
-        check("stroke_range/0", s0, true, "finite");
-        check("stroke_range/1", s1, s1 > s0, "finite and above the minimum");
+        check(ModelField::StrokeMin, s0, true, "finite");
+        check(ModelField::StrokeMax, s1, s1 > s0, "finite and above the minimum");
         let sole = params.sole_length;
-        check("sole_length", sole, sole > 0.0, "finite and > 0 m");
+        check(ModelField::SoleLength, sole, sole > 0.0, "finite and > 0 m");
         if !problems.is_empty() {
             return Err(ParallelogramError::InvalidModel { problems });
         }
@@ -388,7 +393,7 @@ mod tests {
         let Err(ParallelogramError::InvalidModel { problems }) = ParallelogramModel::new(p) else {
             panic!("expected an invalid model");
         };
-        let fields: Vec<_> = problems.iter().map(|p| p.field).collect();
+        let fields: Vec<_> = problems.iter().map(|p| p.field.path()).collect();
         assert_eq!(
             fields,
             [
@@ -414,7 +419,7 @@ mod tests {
             panic!("expected an invalid model");
         };
         assert_eq!(problems.len(), 1);
-        assert_eq!((problems[0].field, problems[0].value), ("masses", 0.0));
+        assert_eq!((problems[0].field, problems[0].value), (ModelField::Masses, 0.0));
         p.masses.h = 0.05;
         assert!(ParallelogramModel::new(p).is_ok());
     }

@@ -179,7 +179,7 @@
 //! m g sin(slope)·|r0| dominates (8°: up to 40.0 N·mm with r0 = (12.5,
 //! 30) mm), and it rests on the lateral reading r0_y = track/2 above.
 
-use super::error::{ParallelogramError, ParameterProblem, Quantity, check_slope, checked};
+use super::error::{ModelField, ParallelogramError, ParameterProblem, Quantity, check_slope, checked};
 use super::forward::{Joint, Part, Pose};
 use super::model::{PRESET_BASE_HEIGHT_M, ParallelogramModel};
 use super::slope::{Configuration, ConfigurationInput, Method, configuration};
@@ -619,7 +619,7 @@ pub fn turn(model: &ParallelogramModel, params: &TurnParams, cancel: &Cancel) ->
     if !(finite_torques && summary.iter().all(|v| v.is_finite())) {
         return Err(ParallelogramError::InvalidModel {
             problems: vec![ParameterProblem {
-                field: "masses",
+                field: ModelField::Masses,
                 value: inertia.mass,
                 expected: "small enough (with the dimensions) that the turn's inertia and torques are finite",
             }],
@@ -998,7 +998,10 @@ mod tests {
             Masses { ch_l: 1e307, n_l: 1e307, u_l: 1e307, z: 1e307, h: 1e307, u_p: 1e307, n_p: 1e307, ch_p: 1e307 };
         let heavy = ParallelogramModel::new(heavy).unwrap();
         let e = turn(&heavy, &base, Cancel::never()).unwrap_err();
-        assert!(matches!(&e, ParallelogramError::InvalidModel { problems } if problems[0].field == "masses"), "{e}");
+        assert!(
+            matches!(&e, ParallelogramError::InvalidModel { problems } if problems[0].field == ModelField::Masses),
+            "{e}"
+        );
     }
 
     /// The paper's case (§7.1) on the preset: the module doc's table.
