@@ -27,10 +27,7 @@ use crate::actuation::{
 };
 use serde::{Deserialize, Serialize};
 
-/// Most samples along a curve.
-pub const MAX_CURVE_SAMPLES: usize = 10_000;
-/// Most samples per axis of the ankle grid.
-pub const MAX_GRID_SAMPLES: usize = 200;
+use super::limits::{MAX_CURVE_SAMPLES, MAX_GRID_SAMPLES};
 
 /// Motoring and back-driven efficiency.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

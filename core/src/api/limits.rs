@@ -116,6 +116,10 @@ pub const MAX_SERIES_SAMPLES: usize = 1_000_000;
 pub const MAX_POLYGONS: usize = 10_000;
 /// Most vertices of one support polygon in a series check.
 pub const MAX_VERTICES: usize = 256;
+/// Most samples along a drive curve.
+pub const MAX_CURVE_SAMPLES: usize = 10_000;
+/// Most samples per axis of the parallel ankle's grid.
+pub const MAX_GRID_SAMPLES: usize = 200;
 
 /// One cap a request meets, as the spec lists it.
 #[derive(Debug, Clone, Copy)]
@@ -200,16 +204,11 @@ pub const CAPS: &[Cap] = &[
         max: MAX_VERTICES as f64,
         unit: "",
     },
-    Cap {
-        name: "MAX_CURVE_SAMPLES",
-        what: "samples of a drive curve",
-        max: super::drives::MAX_CURVE_SAMPLES as f64,
-        unit: "",
-    },
+    Cap { name: "MAX_CURVE_SAMPLES", what: "samples of a drive curve", max: MAX_CURVE_SAMPLES as f64, unit: "" },
     Cap {
         name: "MAX_GRID_SAMPLES",
         what: "samples per axis of a parallel-ankle grid",
-        max: super::drives::MAX_GRID_SAMPLES as f64,
+        max: MAX_GRID_SAMPLES as f64,
         unit: "",
     },
     Cap {
