@@ -13,7 +13,7 @@ use crate::model::{Data, Side};
 use crate::stability::friction::RUBBER_ON_DRY_CONCRETE;
 use crate::stability::incline::{InclineError, InclineInput, SlopeLimitKind, incline_check};
 use crate::stability::push::{
-    DEFAULT_SETTLE_TIME, Push, PushController, PushError, PushOutcome, PushPlan, PushTrace, largest_push,
+    DEFAULT_SETTLE_TIME, Push, PushController, PushError, PushOutcome, PushParam, PushPlan, PushTrace, largest_push,
     simulate_push_to,
 };
 use crate::stability::support_polygon::SupportPolygon;
@@ -357,11 +357,13 @@ fn push_problem(e: PushError) -> Problem {
         }
         PushError::Direction => Problem::invalid("/push/direction_rad", "must be a finite number"),
         PushError::Parameter { name, value, requirement } => {
+            // Mass, gain and impulse come from the request; the rest from
+            // the plan (dt, ω) or the defaults (tolerance, settling).
             let at = match name {
-                "mass" => "/mass_kg",
-                "gain" => "/gain_per_s",
-                "impulse" => "/push/impulse_ns",
-                _ => "/push",
+                PushParam::Mass => "/mass_kg",
+                PushParam::Gain => "/gain_per_s",
+                PushParam::Impulse => "/push/impulse_ns",
+                PushParam::Dt | PushParam::Omega | PushParam::Tolerance | PushParam::SettleTime => "/push",
             };
             Problem::invalid(at, format!("{name} = {value} must be {requirement}"))
         }

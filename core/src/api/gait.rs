@@ -13,10 +13,10 @@ use super::{Ctx, Warning};
 use crate::gait::extended_capture_point::EcpParams;
 use crate::gait::footsteps::{FootPlacement, FootstepPlan, Step, WalkParameters};
 use crate::gait::joints::{ComIkSettings, JointTrajectory, JointTrajectoryError, joint_trajectory};
-use crate::gait::preview_control::{PreviewError, PreviewParams};
+use crate::gait::preview_control::{PreviewError, PreviewParam, PreviewParams};
 use crate::gait::solve::{GaitError, GaitSettings, Generator, SolvedGait, solve};
 use crate::gait::timeline::{MAX_SAMPLES, Support, TimelineError};
-use crate::gait::zmp_qp::{ZmpQpError, ZmpQpParams};
+use crate::gait::zmp_qp::{ZmpQpError, ZmpQpParam, ZmpQpParams};
 use crate::kinematics::com_ik::{CcgdConfig, NewtonConfig};
 use crate::model::Side;
 use crate::model::{JointKind, Model};
@@ -835,13 +835,16 @@ fn gait_problem(e: GaitError, req: &GaitPlanRequest) -> Problem {
             ),
         ),
         GaitError::Preview(PreviewError::Parameter { name, value, requirement }) => {
-            let field = match name {
-                "preview_time" => "preview_horizon_s",
-                "qe" => "zmp_weight",
-                "r" => "jerk_weight",
-                other => other,
+            // The wire sets these three; the rest keep their defaults.
+            let at = match name {
+                PreviewParam::PreviewTime => "/generator/preview_horizon_s",
+                PreviewParam::Qe => "/generator/zmp_weight",
+                PreviewParam::R => "/generator/jerk_weight",
+                PreviewParam::Qx(_) | PreviewParam::RiccatiMaxIterations | PreviewParam::RiccatiTolerance => {
+                    "/generator"
+                }
             };
-            Problem::invalid(format!("/generator/{field}"), format!("{value} is invalid: {requirement}"))
+            Problem::invalid(at, format!("{value} is invalid: {requirement}"))
         }
         GaitError::Preview(PreviewError::HorizonTooLong { samples, max }) => Problem::invalid(
             "/generator/preview_horizon_s",
@@ -854,11 +857,14 @@ fn gait_problem(e: GaitError, req: &GaitPlanRequest) -> Problem {
             Problem::field(ProblemKind::Infeasible, "/generator", format!("preview control failed: {other}"))
         }
         GaitError::Qp(ZmpQpError::Parameter { name, value, requirement }) => {
-            let field = match name {
-                "margin" => "margin_m",
-                other => other,
+            // The wire sets these three; the rest keep their defaults.
+            let at = match name {
+                ZmpQpParam::Margin => "/generator/margin_m",
+                ZmpQpParam::ZmpWeight => "/generator/zmp_weight",
+                ZmpQpParam::JerkWeight => "/generator/jerk_weight",
+                ZmpQpParam::MaxIterations | ZmpQpParam::Tolerance => "/generator",
             };
-            Problem::invalid(format!("/generator/{field}"), format!("{value} is invalid: it must be {requirement}"))
+            Problem::invalid(at, format!("{value} is invalid: it must be {requirement}"))
         }
         GaitError::Qp(ZmpQpError::MarginTooLarge { sample, margin, .. }) => Problem::invalid(
             "/generator/margin_m",

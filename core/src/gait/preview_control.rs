@@ -140,6 +140,36 @@ impl Default for PreviewParams {
     }
 }
 
+/// A field of [`PreviewParams`], for an error that names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PreviewParam {
+    /// [`PreviewParams::preview_time`].
+    PreviewTime,
+    /// [`PreviewParams::qe`].
+    Qe,
+    /// [`PreviewParams::qx`]`[i]`.
+    Qx(usize),
+    /// [`PreviewParams::r`].
+    R,
+    /// [`PreviewParams::riccati_max_iterations`].
+    RiccatiMaxIterations,
+    /// [`PreviewParams::riccati_tolerance`].
+    RiccatiTolerance,
+}
+
+impl std::fmt::Display for PreviewParam {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::PreviewTime => f.write_str("preview_time"),
+            Self::Qe => f.write_str("qe"),
+            Self::Qx(i) => write!(f, "qx[{i}]"),
+            Self::R => f.write_str("r"),
+            Self::RiccatiMaxIterations => f.write_str("riccati_max_iterations"),
+            Self::RiccatiTolerance => f.write_str("riccati_tolerance"),
+        }
+    }
+}
+
 /// Why a preview-control plan cannot be generated.
 #[derive(Debug, Clone, PartialEq)]
 pub enum PreviewError {
@@ -147,8 +177,8 @@ pub enum PreviewError {
     Input(CartTableError),
     /// A [`PreviewParams`] field is out of range.
     Parameter {
-        /// The field's name.
-        name: &'static str,
+        /// The field.
+        name: PreviewParam,
         /// The rejected value.
         value: f64,
         /// What it must satisfy.
@@ -366,24 +396,24 @@ fn check_params(cart: &CartTable, params: &PreviewParams) -> Result<usize, Previ
     let bad = |name, value, requirement| Err(PreviewError::Parameter { name, value, requirement });
     let finite_at_least = |v: f64, min: f64| v.is_finite() && v >= min;
     if !finite_at_least(params.preview_time, 0.0) {
-        return bad("preview_time", params.preview_time, "finite and ≥ 0");
+        return bad(PreviewParam::PreviewTime, params.preview_time, "finite and ≥ 0");
     }
     if !(finite_at_least(params.qe, 0.0) && params.qe > 0.0) {
-        return bad("qe", params.qe, "finite and > 0");
+        return bad(PreviewParam::Qe, params.qe, "finite and > 0");
     }
-    for (name, v) in ["qx[0]", "qx[1]", "qx[2]"].into_iter().zip(params.qx) {
+    for (i, v) in params.qx.into_iter().enumerate() {
         if !finite_at_least(v, 0.0) {
-            return bad(name, v, "finite and ≥ 0");
+            return bad(PreviewParam::Qx(i), v, "finite and ≥ 0");
         }
     }
     if !(finite_at_least(params.r, 0.0) && params.r > 0.0) {
-        return bad("r", params.r, "finite and > 0");
+        return bad(PreviewParam::R, params.r, "finite and > 0");
     }
     if params.riccati_max_iterations == 0 {
-        return bad("riccati_max_iterations", 0.0, "≥ 1");
+        return bad(PreviewParam::RiccatiMaxIterations, 0.0, "≥ 1");
     }
     if !(finite_at_least(params.riccati_tolerance, 0.0) && params.riccati_tolerance > 0.0) {
-        return bad("riccati_tolerance", params.riccati_tolerance, "finite and > 0");
+        return bad(PreviewParam::RiccatiTolerance, params.riccati_tolerance, "finite and > 0");
     }
     let samples = (params.preview_time / cart.dt()).round();
     if samples > MAX_PREVIEW_SAMPLES as f64 {
@@ -659,7 +689,7 @@ mod tests {
         let bad_r = PreviewParams { r: -1.0, ..p };
         assert!(matches!(
             preview_control(&cart, &bad_r, &[[0.0; 2]], &rest, Cancel::never()),
-            Err(PreviewError::Parameter { name: "r", .. })
+            Err(PreviewError::Parameter { name: PreviewParam::R, .. })
         ));
         let long = PreviewParams { preview_time: 1e9, ..p };
         assert!(matches!(

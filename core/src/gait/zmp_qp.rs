@@ -177,6 +177,33 @@ pub struct ZmpQpSolution {
     pub report: SolverReport,
 }
 
+/// A field of [`ZmpQpParams`], for an error that names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ZmpQpParam {
+    /// [`ZmpQpParams::zmp_weight`].
+    ZmpWeight,
+    /// [`ZmpQpParams::jerk_weight`].
+    JerkWeight,
+    /// [`ZmpQpParams::margin`].
+    Margin,
+    /// [`ZmpQpParams::max_iterations`].
+    MaxIterations,
+    /// [`ZmpQpParams::tolerance`].
+    Tolerance,
+}
+
+impl std::fmt::Display for ZmpQpParam {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::ZmpWeight => "zmp_weight",
+            Self::JerkWeight => "jerk_weight",
+            Self::Margin => "margin",
+            Self::MaxIterations => "max_iterations",
+            Self::Tolerance => "tolerance",
+        })
+    }
+}
+
 /// Why a ZMP-QP plan cannot be generated.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ZmpQpError {
@@ -184,8 +211,8 @@ pub enum ZmpQpError {
     Input(CartTableError),
     /// A [`ZmpQpParams`] field is out of range.
     Parameter {
-        /// The field's name.
-        name: &'static str,
+        /// The field.
+        name: ZmpQpParam,
         /// The rejected value.
         value: f64,
         /// What it must satisfy.
@@ -386,19 +413,19 @@ fn check_inputs<P: AsRef<[Point2<f64>]>>(
 ) -> Result<Vec<Vec<HalfPlane>>, ZmpQpError> {
     let bad = |name, value, requirement| Err(ZmpQpError::Parameter { name, value, requirement });
     if !(params.zmp_weight.is_finite() && params.zmp_weight > 0.0) {
-        return bad("zmp_weight", params.zmp_weight, "finite and > 0");
+        return bad(ZmpQpParam::ZmpWeight, params.zmp_weight, "finite and > 0");
     }
     if !(params.jerk_weight.is_finite() && params.jerk_weight > 0.0) {
-        return bad("jerk_weight", params.jerk_weight, "finite and > 0");
+        return bad(ZmpQpParam::JerkWeight, params.jerk_weight, "finite and > 0");
     }
     if !(params.margin.is_finite() && params.margin >= 0.0) {
-        return bad("margin", params.margin, "finite and ≥ 0");
+        return bad(ZmpQpParam::Margin, params.margin, "finite and ≥ 0");
     }
     if params.max_iterations == 0 {
-        return bad("max_iterations", 0.0, "≥ 1");
+        return bad(ZmpQpParam::MaxIterations, 0.0, "≥ 1");
     }
     if !(params.tolerance > 0.0 && params.tolerance <= 1e-3) {
-        return bad("tolerance", params.tolerance, "in (0, 1e-3]");
+        return bad(ZmpQpParam::Tolerance, params.tolerance, "in (0, 1e-3]");
     }
     check_plan(zmp_ref, initial)?;
     let n = zmp_ref.len();
@@ -846,7 +873,7 @@ mod tests {
         let support = SupportSchedule { polygons: &w.polygons, polygon_of_sample: &w.support };
         assert!(matches!(
             zmp_qp(&c, &bad, &w.zmp_ref, &support, &rest, Cancel::never()),
-            Err(ZmpQpError::Parameter { name: "jerk_weight", .. })
+            Err(ZmpQpError::Parameter { name: ZmpQpParam::JerkWeight, .. })
         ));
     }
 

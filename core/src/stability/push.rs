@@ -290,8 +290,8 @@ pub enum PushError {
     },
     /// A parameter is out of range.
     Parameter {
-        /// Its name.
-        name: &'static str,
+        /// Which.
+        name: PushParam,
         /// The value given.
         value: f64,
         /// What it must be.
@@ -385,7 +385,40 @@ fn finite2(series: &[[f64; 2]], field: &'static str) -> Result<(), PushError> {
     }
 }
 
-fn positive(name: &'static str, value: f64) -> Result<(), PushError> {
+/// A parameter of a push test, for an error that names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PushParam {
+    /// The sample period.
+    Dt,
+    /// The pendulum's ω.
+    Omega,
+    /// [`PushController::gain`].
+    Gain,
+    /// [`PushController::mass`].
+    Mass,
+    /// [`PushController::tolerance`].
+    Tolerance,
+    /// [`PushController::settle_time`].
+    SettleTime,
+    /// [`Push::impulse`].
+    Impulse,
+}
+
+impl std::fmt::Display for PushParam {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Dt => "dt",
+            Self::Omega => "omega",
+            Self::Gain => "gain",
+            Self::Mass => "mass",
+            Self::Tolerance => "tolerance",
+            Self::SettleTime => "settle_time",
+            Self::Impulse => "impulse",
+        })
+    }
+}
+
+fn positive(name: PushParam, value: f64) -> Result<(), PushError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -423,8 +456,8 @@ impl PushPlan {
         finite2(com, "com")?;
         finite2(capture_point, "capture_point")?;
         finite2(zmp, "zmp")?;
-        positive("dt", dt)?;
-        positive("omega", omega)?;
+        positive(PushParam::Dt, dt)?;
+        positive(PushParam::Omega, omega)?;
         let count = support.polygons.len();
         let mut used = vec![false; count];
         for (sample, &index) in support.polygon_of_sample.iter().enumerate() {
@@ -505,13 +538,13 @@ impl PushPlan {
     }
 
     fn check_controller(&self, controller: &PushController) -> Result<(), PushError> {
-        positive("gain", controller.gain)?;
-        positive("mass", controller.mass)?;
-        positive("tolerance", controller.tolerance)?;
+        positive(PushParam::Gain, controller.gain)?;
+        positive(PushParam::Mass, controller.mass)?;
+        positive(PushParam::Tolerance, controller.tolerance)?;
         let settle = controller.settle_time / self.dt;
         if !(controller.settle_time >= 0.0 && settle <= MAX_SAMPLES as f64) {
             return Err(PushError::Parameter {
-                name: "settle_time",
+                name: PushParam::SettleTime,
                 value: controller.settle_time,
                 requirement: "≥ 0 and at most MAX_SAMPLES samples",
             });
@@ -534,7 +567,11 @@ impl PushPlan {
     fn check_push(&self, controller: &PushController, push: &Push) -> Result<[f64; 2], PushError> {
         self.check_controller(controller)?;
         if !(push.impulse.is_finite() && push.impulse >= 0.0) {
-            return Err(PushError::Parameter { name: "impulse", value: push.impulse, requirement: "finite and ≥ 0" });
+            return Err(PushError::Parameter {
+                name: PushParam::Impulse,
+                value: push.impulse,
+                requirement: "finite and ≥ 0",
+            });
         }
         if push.sample >= self.samples() {
             return Err(PushError::PushSample { sample: push.sample, samples: self.samples() });
@@ -542,7 +579,11 @@ impl PushPlan {
         let u = Self::direction(push.direction)?;
         let dv = [0, 1].map(|i| push.impulse / controller.mass * u[i]);
         if !(dv[0].is_finite() && dv[1].is_finite()) {
-            return Err(PushError::Parameter { name: "impulse", value: push.impulse, requirement: "J/m finite" });
+            return Err(PushError::Parameter {
+                name: PushParam::Impulse,
+                value: push.impulse,
+                requirement: "J/m finite",
+            });
         }
         Ok(dv)
     }
@@ -880,7 +921,7 @@ mod tests {
         assert_eq!(err(&ctrl, &Push { direction: [0.0, 0.0], ..push }), PushError::Direction);
         assert!(matches!(
             err(&PushController { mass: -1.0, ..ctrl }, &push),
-            PushError::Parameter { name: "mass", .. }
+            PushError::Parameter { name: PushParam::Mass, .. }
         ));
         let max = plan.max_gain();
         assert!(max > 390.0 && max < 410.0, "{max}");
