@@ -90,6 +90,7 @@ case "$cmd" in
     build_assets
     ensure_chromium
     ensure_npm tests/browser
+    ensure_npm tests/openapi-lint
     # The hardening suite runs the release binary as its own process.
     build_server
     log "checking formatting and lints"

@@ -1,0 +1,2 @@
+# Spectral's OpenAPI ruleset, every rule at its default severity.
+extends: ["spectral:oas"]

@@ -1,0 +1,3 @@
+# Redocly's recommended ruleset, every rule at its default severity.
+extends:
+  - recommended
