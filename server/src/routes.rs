@@ -41,18 +41,24 @@ pub fn router(solver: Solver) -> OpenApiRouter {
         .with_state(solver)
 }
 
-/// Liveness and version.
+/// Health and version
+///
+/// Liveness and version: answers while the service runs.
 #[utoipa::path(get, path = "/healthz", tag = "service", responses((status = 200, description = "The service answers", body = Health)))]
 async fn health() -> Response {
     inline("health", "")
 }
 
+/// List the built-in robots
+///
 /// The built-in robots, with their joints, legs and masses.
 #[utoipa::path(get, path = "/v1/robots", tag = "robots", responses((status = 200, description = "The presets", body = RobotList)))]
 async fn list_robots() -> Response {
     inline("list_robots", "")
 }
 
+/// Get a preset's model
+///
 /// A preset's full model, in the schema every request accepts inline as
 /// `{"robot": {"model": …}}`.
 #[utoipa::path(
@@ -72,6 +78,8 @@ async fn get_robot(id: Result<Path<String>, PathRejection>) -> Response {
     }
 }
 
+/// Import a URDF
+///
 /// Converts a URDF into a gaitlab model: fixed joints merged, floating base
 /// added, feet named by the request.
 #[utoipa::path(
@@ -85,6 +93,8 @@ async fn import_urdf(State(solver): State<Solver>, JsonBody(body): JsonBody) -> 
     solve(&solver, "import_urdf", body, String::new()).await
 }
 
+/// Forward kinematics
+///
 /// Frames, centre of mass, CoM Jacobian, feet and support polygon of one
 /// configuration.
 #[utoipa::path(
@@ -98,6 +108,8 @@ async fn forward_kinematics(State(solver): State<Solver>, JsonBody(body): JsonBo
     solve(&solver, "forward_kinematics", body, String::new()).await
 }
 
+/// CoM inverse kinematics
+///
 /// Joint angles that put the CoM on each target with both soles on their
 /// poses (Şanlıtürk & Kocabaş 2024's CCGD, or Newton with the exact CoM Jacobian).
 #[utoipa::path(
@@ -111,6 +123,8 @@ async fn com_ik(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Respo
     solve(&solver, "com_ik", body, String::new()).await
 }
 
+/// Check a ZMP series against support polygons
+///
 /// Is a ZMP, CoP or capture-point series inside its support polygons, and
 /// by how much — for given points, or for a gait plan's implied ZMP and
 /// capture point.
@@ -125,6 +139,8 @@ async fn zmp_check(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Re
     solve(&solver, "zmp_check", body, String::new()).await
 }
 
+/// Multibody ZMP of a motion
+///
 /// The ZMP of the full multibody motion (from the rates of linear and
 /// angular momentum, not the cart-table model) of a gait plan's joint
 /// trajectory or a given one, and its distance to the planned ZMP.
@@ -139,6 +155,8 @@ async fn multibody_zmp(State(solver): State<Solver>, JsonBody(body): JsonBody) -
     solve(&solver, "multibody_zmp", body, String::new()).await
 }
 
+/// ZMP from force/torque sensors
+///
 /// Each foot's centre of pressure and the combined ZMP from 6-axis
 /// force/torque readings (Şanlıtürk & Kocabaş 2024 eqs 15–16 generalised to any sensor
 /// frame), with the friction-cone check when `mu` is given. Send JSON, or
@@ -177,6 +195,8 @@ async fn ft_zmp(
     }
 }
 
+/// Static stability on a slope
+///
 /// Static stability of a pose (or a CoG over a support polygon) on a slope:
 /// the CoG's projection along gravity, the tip-over margin, Virgala et al. 2022 eq 55's
 /// CoG shift, the steepest slopes it stands on, and the slip limit.
@@ -191,6 +211,8 @@ async fn static_check(State(solver): State<Solver>, JsonBody(body): JsonBody) ->
     solve(&solver, "static_check", body, String::new()).await
 }
 
+/// Push recovery during a walk
+///
 /// A push during a planned walk, with Zhu & Thomas 2023's capture-point control
 /// (eqs 49–51) and the ZMP clipped to the support polygon: does it recover,
 /// how long is the ZMP saturated, and (on request) the largest survivable
@@ -206,6 +228,8 @@ async fn push_test(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Re
     solve(&solver, "push_test", body, String::new()).await
 }
 
+/// Inverse dynamics of a motion
+///
 /// Joint torques along a gait plan's joint trajectory or a given one, by
 /// floating-base recursive Newton–Euler, with the ground's wrench split
 /// over the feet (the stance foot in single support; Zhu & Thomas 2023 eqs 54–56's
@@ -221,6 +245,8 @@ async fn inverse_dynamics(State(solver): State<Solver>, JsonBody(body): JsonBody
     solve(&solver, "inverse_dynamics", body, String::new()).await
 }
 
+/// List the actuator catalogue
+///
 /// The actuator catalogue: hobby servos, linear actuators and the FORREST
 /// joint drives, every number with its source.
 #[utoipa::path(get, path = "/v1/actuators", tag = "actuators", responses((status = 200, description = "The catalogue", body = api::ActuatorList)))]
@@ -228,6 +254,8 @@ async fn list_actuators() -> Response {
     inline("list_actuators", "")
 }
 
+/// Size actuators along a motion
+///
 /// Sizes actuators along a motion: every joint's torque, speed and power,
 /// mapped through its drive and held against the actuator's ratings (peak,
 /// RMS, torque–speed line, speed, duty cycle, holding), with a verdict, a
@@ -244,6 +272,8 @@ async fn size_actuators(State(solver): State<Solver>, JsonBody(body): JsonBody) 
     solve(&solver, "size_actuators", body, String::new()).await
 }
 
+/// Evaluate a drive model
+///
 /// A drive model over a range of joint angles: its ratio, the joint torque
 /// and speed an actuator's limits give through it, and for the ball-screw
 /// knee its lever arm and stiffness (Zhu & Thomas 2023 Fig. 8); for the parallel
@@ -259,6 +289,8 @@ async fn evaluate_drive(State(solver): State<Solver>, JsonBody(body): JsonBody) 
     solve(&solver, "evaluate_drive", body, String::new()).await
 }
 
+/// Get the parallelogram biped preset
+///
 /// Virgala et al. 2022's parallelogram biped as the preset: the paper's bought parts
 /// in a robot of our dimensions, every number explained in the docs.
 #[utoipa::path(
@@ -271,6 +303,8 @@ async fn parallelogram_preset() -> Response {
     inline("parallelogram_preset", "")
 }
 
+/// Solve a parallelogram configuration
+///
 /// α, β, v_L, v_P that put the CoG's vertical projection on x_T with the
 /// right sole at (x_P, y_P) and the base at v_Z, on a slope: Virgala et al. 2022's
 /// two-pass method (eqs 55–78) or an exact solve, with the CoG's miss.
@@ -285,6 +319,8 @@ async fn parallelogram_configuration(State(solver): State<Solver>, JsonBody(body
     solve(&solver, "parallelogram_configuration", body, String::new()).await
 }
 
+/// Parallelogram forward kinematics
+///
 /// Every joint point and part CoG of given α, β, v_L, v_P, in the ground
 /// and the gravity frame (Virgala et al. 2022 eqs 1–38).
 #[utoipa::path(
@@ -298,6 +334,8 @@ async fn parallelogram_forward(State(solver): State<Solver>, JsonBody(body): Jso
     solve(&solver, "parallelogram_forward", body, String::new()).await
 }
 
+/// Plan a parallelogram static gait
+///
 /// The static gait of Virgala et al. 2022's Fig. 10 (six phases a step, flat or on a
 /// slope): α, β, v_L, v_P over time, the points, the CoG and its
 /// static-stability margin, the base height, the actuator loads, and the
@@ -314,6 +352,8 @@ async fn parallelogram_gait(State(solver): State<Solver>, JsonBody(body): JsonBo
     solve(&solver, "parallelogram_gait", body, String::new()).await
 }
 
+/// Turn the parallelogram biped on its pad
+///
 /// A turn on the rotating foot pad (Virgala et al. 2022 §7.1: 30° in 2 s): the pad
 /// servo's angle, rate and torque over time, the yaw inertia, the pad's
 /// grip, and the pad servo sized against its ratings.
@@ -333,6 +373,8 @@ fn wants_csv(headers: &HeaderMap) -> bool {
     headers.get_all(header::ACCEPT).iter().filter_map(|v| v.to_str().ok()).any(|v| v.contains("text/csv"))
 }
 
+/// Plan a gait
+///
 /// Plans a gait: footsteps or walk parameters in; CoM, ZMP, capture point
 /// and feet per sample out, with diagnostics. `Accept: text/csv` returns
 /// one row per sample with unit-suffixed column names instead.
