@@ -16,11 +16,13 @@ use gaitlab_core::kinematics::com_ik::NewtonConfig;
 use gaitlab_core::parallelogram::gait::{MAX_GAIT_SAMPLES, MAX_GAIT_STEPS};
 use gaitlab_core::parallelogram::turn::MAX_TURN_SAMPLES;
 use utoipa::OpenApi as _;
+use utoipa::openapi::info::{ContactBuilder, LicenseBuilder};
 use utoipa::openapi::{HttpMethod, OpenApi, Ref, RefOr, ResponseBuilder, content::ContentBuilder};
 
 #[derive(utoipa::OpenApi)]
 #[openapi(
-    info(title = "gaitlab", license(name = "MIT OR Apache-2.0")),
+    info(title = "gaitlab"),
+    servers((url = "/", description = "The server that serves this document (`gaitlab-server`, by default on http://127.0.0.1:8080)")),
     components(schemas(Problem)),
     tags(
         (name = "robots", description = "Built-in robot models and URDF import"),
@@ -53,6 +55,13 @@ pub fn openapi() -> OpenApi {
 pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
     let mut doc = ApiDoc::openapi().merge_from(spec);
     doc.info.version = env!("CARGO_PKG_VERSION").into();
+    // The licence and the project's address, from Cargo.toml.
+    doc.info.license =
+        Some(LicenseBuilder::new().name(env!("CARGO_PKG_LICENSE")).identifier(Some(env!("CARGO_PKG_LICENSE"))).build());
+    doc.info.contact =
+        Some(ContactBuilder::new().name(Some("gaitlab")).url(Some(env!("CARGO_PKG_REPOSITORY"))).build());
+    // No operation needs credentials.
+    doc.security = Some(Vec::new());
     doc.info.description = Some(format!(
         "gaitlab is a calculator for people who design and program walking robots: gait solves, actuator \
          sizing and ZMP checks on one numerical core.\n\n\
@@ -143,3 +152,4 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
     }
     doc
 }
+
