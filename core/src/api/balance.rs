@@ -46,6 +46,7 @@ pub struct PoseIn {
     pub base: Option<super::model::Origin>,
     /// Feet on the slope (default both).
     #[serde(default = "both_feet")]
+    #[cfg_attr(feature = "openapi", schema(default = both_feet))]
     pub contact: Vec<SideName>,
 }
 
@@ -74,7 +75,21 @@ pub struct StaticRequest {
     pub slope_rad: f64,
     /// Friction coefficient, in (0, 10], default 0.8 (Virgala et al. 2022: rubber on dry concrete).
     #[serde(default = "default_mu")]
+    #[cfg_attr(feature = "openapi", schema(default = default_mu))]
     pub mu: f64,
+}
+
+/// What sets a slope limit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum SlopeBinding {
+    /// The CoG's projection leaves the support polygon over its front edge.
+    TipForward,
+    /// The CoG's projection leaves the support polygon over its back edge.
+    TipBackward,
+    /// The soles slide: the slope's tangent exceeds the friction coefficient.
+    Slip,
 }
 
 /// A slope limit and what sets it.
@@ -83,8 +98,8 @@ pub struct StaticRequest {
 pub struct SlopeLimitOut {
     /// The slope (rad).
     pub slope_rad: f64,
-    /// `tip_forward`, `tip_backward` or `slip`.
-    pub binding: String,
+    /// What sets it.
+    pub binding: SlopeBinding,
 }
 
 /// The static check on the slope.
@@ -92,12 +107,15 @@ pub struct SlopeLimitOut {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct StaticResponse {
     /// The CoG (m, slope frame).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub cog_m: [f64; 3],
     /// The support polygon (m, slope frame x–y), counter-clockwise.
     pub support_polygon_m: Vec<[f64; 2]>,
     /// Gravity's direction in the slope frame (unit).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub gravity_direction: [f64; 3],
     /// The CoG projected along gravity onto the slope (m).
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub projection_m: [f64; 2],
     /// Signed margin of the projection (m; < 0 outside): the tip-over margin.
     pub margin_m: f64,
@@ -129,13 +147,12 @@ pub struct StaticResponse {
     pub warnings: Vec<Warning>,
 }
 
-fn binding(b: SlopeLimitKind) -> String {
+fn binding(b: SlopeLimitKind) -> SlopeBinding {
     match b {
-        SlopeLimitKind::TipForward => "tip_forward",
-        SlopeLimitKind::TipBackward => "tip_backward",
-        SlopeLimitKind::Slip => "slip",
+        SlopeLimitKind::TipForward => SlopeBinding::TipForward,
+        SlopeLimitKind::TipBackward => SlopeBinding::TipBackward,
+        SlopeLimitKind::Slip => SlopeBinding::Slip,
     }
-    .into()
 }
 
 /// Static stability of a pose on a slope.
@@ -301,12 +318,25 @@ pub struct PushLimitOut {
     pub evaluations: usize,
 }
 
+/// How a push ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum PushOutcomeOut {
+    /// The capture-point error settled back within tolerance.
+    Recovered,
+    /// Still catchable, but not back on the plan by the end.
+    NotSettled,
+    /// The capture point left the support polygon for good.
+    Fell,
+}
+
 /// How the robot fared.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct PushResponse {
-    /// `recovered`, `not_settled` (still catchable but not back on the plan by the end) or `fell`.
-    pub outcome: String,
+    /// How the push ended.
+    pub outcome: PushOutcomeOut,
     /// Whether it recovered.
     pub recovered: bool,
     /// From when the capture-point error stays within tolerance (s), if it recovered.
@@ -417,9 +447,9 @@ pub fn push_test(req: PushRequest, ctx: &Ctx) -> Result<PushResponse, Problem> {
     };
     let t = |k: usize| k as f64 * settings.dt;
     let (outcome, settled, fell) = match report.outcome {
-        PushOutcome::Recovered { settled } => ("recovered", Some(t(settled)), None),
-        PushOutcome::NotSettled => ("not_settled", None, None),
-        PushOutcome::Fell { sample } => ("fell", None, Some(t(sample))),
+        PushOutcome::Recovered { settled } => (PushOutcomeOut::Recovered, Some(t(settled)), None),
+        PushOutcome::NotSettled => (PushOutcomeOut::NotSettled, None, None),
+        PushOutcome::Fell { sample } => (PushOutcomeOut::Fell, None, Some(t(sample))),
     };
     // The last simulated sample has no commanded ZMP of its own: it repeats
     // the one before, so every series has one entry per time.
@@ -432,7 +462,7 @@ pub fn push_test(req: PushRequest, ctx: &Ctx) -> Result<PushResponse, Problem> {
         saturated.resize(n, last);
     }
     Ok(PushResponse {
-        outcome: outcome.into(),
+        outcome,
         recovered: report.recovered(),
         settled_t_s: settled,
         fell_t_s: fell,

@@ -161,17 +161,26 @@ impl std::fmt::Debug for Ctx<'_> {
     }
 }
 
+/// The service's state: it answers, so it is up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum HealthStatus {
+    /// The service answers.
+    Ok,
+}
+
 /// `GET /healthz`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Health {
-    /// Always `"ok"` when the service answers.
-    pub status: String,
+    /// Always `ok` when the service answers.
+    pub status: HealthStatus,
     /// gaitlab version.
     pub version: String,
 }
 
 /// The service's health and version.
 pub fn health() -> Health {
-    Health { status: "ok".into(), version: env!("CARGO_PKG_VERSION").into() }
+    Health { status: HealthStatus::Ok, version: env!("CARGO_PKG_VERSION").into() }
 }

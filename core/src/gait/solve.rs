@@ -105,11 +105,20 @@ impl From<Cancelled> for GaitError {
     }
 }
 
+/// An iterative generator's solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolverKind {
+    /// The preview-control Riccati iteration.
+    Riccati,
+    /// Clarabel (zmp_qp).
+    Clarabel,
+}
+
 /// What an iterative generator's solver reports.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolverInfo {
-    /// `"riccati"` (preview control) or `"clarabel"` (zmp_qp).
-    pub solver: &'static str,
+    /// Which solver.
+    pub solver: SolverKind,
     /// Its status (`"converged"`, or Clarabel's status).
     pub status: String,
     /// Iterations taken.
@@ -251,7 +260,7 @@ pub fn solve(
             let mut traj = CartTrajectory::default();
             gains.generate_to(&zmp, &CartState::at_rest(zmp[0]), &mut traj, cancel).map_err(GaitError::Preview)?;
             solver = Some(SolverInfo {
-                solver: "riccati",
+                solver: SolverKind::Riccati,
                 status: "converged".into(),
                 iterations: gains.riccati_iterations(),
                 residual: gains.riccati_residual(),
@@ -269,7 +278,7 @@ pub fn solve(
                 zmp_qp(&cart, params, &zmp, &schedule, &CartState::at_rest(zmp[0]), cancel).map_err(GaitError::Qp)?;
             let r = &solution.report;
             solver = Some(SolverInfo {
-                solver: "clarabel",
+                solver: SolverKind::Clarabel,
                 status: r.status.clone(),
                 iterations: r.iterations as usize,
                 residual: r.primal_residual,
@@ -328,7 +337,7 @@ mod tests {
         let s = solve_itu(Generator::ZmpQp(params));
         let worst = s.pattern.margins.iter().copied().fold(f64::INFINITY, f64::min);
         assert!(worst >= params.margin - 1e-7, "worst margin {worst}");
-        assert_eq!(s.solver.as_ref().map(|i| i.solver), Some("clarabel"));
+        assert_eq!(s.solver.as_ref().map(|i| i.solver), Some(SolverKind::Clarabel));
     }
 
     /// The analytic generators' implied ZMP is their reference exactly (the
