@@ -42,3 +42,8 @@ pub mod stability;
 
 /// Standard gravity [m/s²], positive; gravity acts along world −z.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
+
+/// [`STANDARD_GRAVITY`], for the wire types' `#[serde(default = …)]`.
+pub(crate) fn standard_gravity() -> f64 {
+    STANDARD_GRAVITY
+}

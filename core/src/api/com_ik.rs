@@ -60,8 +60,10 @@ pub struct ComIkSampleOut {
     /// Joint positions in model order (rad | m).
     pub q: Vec<f64>,
     /// Base position (m, world).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub base_m: [f64; 3],
     /// The CoM reached (m, world).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub com_m: [f64; 3],
     /// |reached − target| (m).
     pub residual_m: f64,

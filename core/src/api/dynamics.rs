@@ -16,27 +16,38 @@ use crate::model::{JointKind, Model};
 use crate::stability::multibody_zmp::MotionError;
 use serde::{Deserialize, Serialize};
 
+fn default_friction() -> f64 {
+    ContactParams::default().friction
+}
+fn default_min_normal_force() -> f64 {
+    ContactParams::default().min_normal_force
+}
+
 /// Contact settings of the double-support split.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ContactIn {
     /// Friction coefficient μ, in (0, 10], default 0.8 (rubber on dry concrete, Virgala et al. 2022 §7.2).
-    #[serde(default)]
-    pub friction: Option<f64>,
+    #[serde(default = "default_friction")]
+    #[cfg_attr(feature = "openapi", schema(default = default_friction, exclusive_minimum = 0.0, maximum = 10.0))]
+    pub friction: f64,
     /// Least normal force on a foot in double support (N, ≥ 0), default 5.
-    #[serde(default)]
-    pub min_normal_force_n: Option<f64>,
+    #[serde(default = "default_min_normal_force")]
+    #[cfg_attr(feature = "openapi", schema(default = default_min_normal_force, minimum = 0.0))]
+    pub min_normal_force_n: f64,
+}
+
+impl Default for ContactIn {
+    fn default() -> ContactIn {
+        ContactIn { friction: default_friction(), min_normal_force_n: default_min_normal_force() }
+    }
 }
 
 impl ContactIn {
     pub(crate) fn params(&self, at: &str) -> Result<ContactParams, Problem> {
         let d = ContactParams::default();
-        let p = ContactParams {
-            friction: self.friction.unwrap_or(d.friction),
-            min_normal_force: self.min_normal_force_n.unwrap_or(d.min_normal_force),
-            ..d
-        };
+        let p = ContactParams { friction: self.friction, min_normal_force: self.min_normal_force_n, ..d };
         super::limits::FRICTION.check(&format!("{at}/friction"), p.friction)?;
         if !(p.min_normal_force.is_finite() && p.min_normal_force >= 0.0) {
             return Err(Problem::invalid(format!("{at}/min_normal_force_n"), "must be a finite number ≥ 0"));
@@ -66,9 +77,9 @@ pub struct InverseDynamicsRequest {
     #[serde(default)]
     pub trajectory: Option<Box<JointTrajectoryIn>>,
     /// Gravity (m/s², along −z), in [0, 100], default 9.80665.
-    #[serde(default)]
-    #[cfg_attr(feature = "openapi", schema(minimum = 0.0))]
-    pub gravity_mps2: Option<f64>,
+    #[serde(default = "crate::standard_gravity")]
+    #[cfg_attr(feature = "openapi", schema(default = crate::standard_gravity, minimum = 0.0, maximum = 100.0))]
+    pub gravity_mps2: f64,
     /// Contact settings.
     #[serde(default)]
     pub contact: Option<ContactIn>,
@@ -79,12 +90,15 @@ pub struct InverseDynamicsRequest {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct FootWrenchOut {
     /// Force of the ground on the foot (N, world).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub force_n: [f64; 3],
     /// Its moment about the sole origin (N·m, world axes).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub moment_nm: [f64; 3],
     /// Normal force (N, sole frame).
     pub normal_force_n: f64,
     /// Centre of pressure (m, world); `null` without a positive normal force.
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub cop_m: Option<[f64; 3]>,
     /// Signed distance of the CoP to the sole outline (m, positive inside).
     pub cop_margin_m: Option<f64>,
@@ -143,6 +157,8 @@ pub struct InverseDynamicsResponse {
     pub unrealisable: Vec<UnrealisableOut>,
 }
 
+/// Gravity for inverse dynamics, standard gravity when not given (sizing's
+/// request still carries it as an `Option`).
 pub(crate) fn gravity(g: Option<f64>) -> Result<f64, Problem> {
     super::limits::GRAVITY_OR_ZERO.check("/gravity_mps2", g.unwrap_or(crate::STANDARD_GRAVITY))
 }
@@ -210,7 +226,7 @@ const DYNAMICS_FIELDS_PER_SAMPLE: usize = 25;
 
 /// The joint torques, foot wrenches and CoPs of a plan or a trajectory.
 pub fn inverse_dynamics(req: InverseDynamicsRequest, ctx: &Ctx) -> Result<InverseDynamicsResponse, Problem> {
-    let g = gravity(req.gravity_mps2)?;
+    let g = gravity(Some(req.gravity_mps2))?;
     let params = req.contact.unwrap_or_default().params("/contact")?;
     let per_sample = |model: &Model| model.nq() + DYNAMICS_FIELDS_PER_SAMPLE;
     let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref(), &per_sample, ctx)?;

@@ -66,22 +66,20 @@ pub struct FtSetup {
     pub right_sole: Origin,
     /// Least normal force of a loaded foot (N), default 1.
     #[serde(default = "default_threshold")]
+    #[cfg_attr(feature = "openapi", schema(default = default_threshold))]
     pub threshold_n: f64,
     /// Friction coefficient for the friction-cone check, in (0, 10] (none
     /// if omitted; Virgala et al. 2022 uses 0.8, rubber on dry concrete).
     #[serde(default)]
     pub mu: Option<f64>,
     /// Sample period (s), in (0, 1], default 0.005.
-    #[serde(default = "default_dt")]
+    #[serde(default = "super::gait::default_dt")]
+    #[cfg_attr(feature = "openapi", schema(default = super::gait::default_dt, exclusive_minimum = 0.0, maximum = 1.0))]
     pub dt_s: f64,
 }
 
 fn default_threshold() -> f64 {
     DEFAULT_CONTACT_THRESHOLD
-}
-
-fn default_dt() -> f64 {
-    0.005
 }
 
 /// F/T readings as JSON.

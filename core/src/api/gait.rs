@@ -13,7 +13,7 @@ use crate::gait::extended_capture_point::EcpParams;
 use crate::gait::footsteps::{FootPlacement, FootstepPlan, Step, WalkParameters};
 use crate::gait::joints::{ComIkSettings, JointTrajectory, JointTrajectoryError, joint_trajectory};
 use crate::gait::preview_control::{PreviewError, PreviewParams};
-use crate::gait::solve::{GaitError, GaitSettings, Generator, SolvedGait, solve};
+use crate::gait::solve::{GaitError, GaitSettings, Generator, SolvedGait, SolverKind, solve};
 use crate::gait::timeline::{MAX_SAMPLES, Support, TimelineError};
 use crate::gait::zmp_qp::{ZmpQpError, ZmpQpParams};
 use crate::kinematics::com_ik::{CcgdConfig, NewtonConfig};
@@ -54,12 +54,15 @@ pub struct WalkIn {
     pub double_support_s: f64,
     /// The foot that swings first (default right, as in Şanlıtürk & Kocabaş 2024).
     #[serde(default = "default_first_swing")]
+    #[cfg_attr(feature = "openapi", schema(default = default_first_swing))]
     pub first_swing: SideName,
     /// Double support before the first step (s), default 1.
     #[serde(default = "default_initial_double_support")]
+    #[cfg_attr(feature = "openapi", schema(default = default_initial_double_support))]
     pub initial_double_support_s: f64,
     /// Double support after the last step (s), default 1.
     #[serde(default = "default_initial_double_support")]
+    #[cfg_attr(feature = "openapi", schema(default = default_initial_double_support))]
     pub final_double_support_s: f64,
 }
 
@@ -134,12 +137,15 @@ pub enum GeneratorIn {
     PreviewControl {
         /// Preview horizon (s), default 1.6.
         #[serde(default = "default_preview_horizon")]
+        #[cfg_attr(feature = "openapi", schema(default = default_preview_horizon))]
         preview_horizon_s: f64,
         /// ZMP tracking-error weight Qe (1/m²), default 1.
         #[serde(default = "default_preview_zmp_weight")]
+        #[cfg_attr(feature = "openapi", schema(default = default_preview_zmp_weight))]
         zmp_weight: f64,
         /// Jerk weight R, default 1e-6.
         #[serde(default = "default_preview_jerk_weight")]
+        #[cfg_attr(feature = "openapi", schema(default = default_preview_jerk_weight))]
         jerk_weight: f64,
     },
     /// Englsberger et al. 2011: constant ZMP per step, capture point
@@ -162,12 +168,15 @@ pub enum GeneratorIn {
     ZmpQp {
         /// Inward margin on every support-polygon edge (m), default 0.01.
         #[serde(default = "default_qp_margin")]
+        #[cfg_attr(feature = "openapi", schema(default = default_qp_margin))]
         margin_m: f64,
         /// ZMP tracking weight (1/m²), default 1.
         #[serde(default = "default_qp_zmp_weight")]
+        #[cfg_attr(feature = "openapi", schema(default = default_qp_zmp_weight))]
         zmp_weight: f64,
         /// Jerk weight, default 1e-8.
         #[serde(default = "default_qp_jerk_weight")]
+        #[cfg_attr(feature = "openapi", schema(default = default_qp_jerk_weight))]
         jerk_weight: f64,
     },
 }
@@ -280,8 +289,12 @@ impl ComIkIn {
 fn default_step_height() -> f64 {
     0.05
 }
-fn default_dt() -> f64 {
-    0.005
+/// The sample period of a request that gives none (s): of plans, of
+/// point series and of F/T readings.
+pub const DEFAULT_SAMPLE_PERIOD_S: f64 = 0.005;
+
+pub(crate) fn default_dt() -> f64 {
+    DEFAULT_SAMPLE_PERIOD_S
 }
 fn default_generator() -> GeneratorIn {
     GeneratorIn::Lipm
@@ -313,19 +326,21 @@ pub struct GaitPlanRequest {
     pub com_height_m: f64,
     /// Swing-foot apex height (m), default 0.05.
     #[serde(default = "default_step_height")]
+    #[cfg_attr(feature = "openapi", schema(default = default_step_height))]
     #[cfg_attr(feature = "openapi", schema(minimum = 0.0))]
     pub step_height_m: f64,
     /// Sample period (s), in (0, 1], default 0.005; the plan may have at most 60,000 samples.
     #[serde(default = "default_dt")]
-    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
+    #[cfg_attr(feature = "openapi", schema(default = default_dt, exclusive_minimum = 0.0, maximum = 1.0))]
     pub dt_s: f64,
     /// The generator (default `{"type": "lipm"}`).
     #[serde(default = "default_generator")]
+    #[cfg_attr(feature = "openapi", schema(default = default_generator))]
     pub generator: GeneratorIn,
     /// Gravity (m/s²), in (0, 100], default 9.80665.
-    #[serde(default)]
-    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
-    pub gravity_mps2: Option<f64>,
+    #[serde(default = "crate::standard_gravity")]
+    #[cfg_attr(feature = "openapi", schema(default = crate::standard_gravity, exclusive_minimum = 0.0, maximum = 100.0))]
+    pub gravity_mps2: f64,
     /// Also compute joint trajectories by CoM IK (default: no).
     #[serde(default)]
     pub com_ik: Option<ComIkIn>,
@@ -480,13 +495,53 @@ pub struct DiagnosticsOut {
     pub solver: Option<SolverOut>,
 }
 
+/// An iterative solver.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum SolverName {
+    /// The discrete Riccati equation of preview control, iterated to convergence.
+    Riccati,
+    /// The Clarabel interior-point QP solver (`zmp_qp`).
+    Clarabel,
+}
+
+/// A pattern generator, by its `type` in [`GeneratorIn`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum GeneratorName {
+    /// `{"type": "lipm"}`.
+    Lipm,
+    /// `{"type": "preview_control"}`.
+    PreviewControl,
+    /// `{"type": "capture_point"}`.
+    CapturePoint,
+    /// `{"type": "extended_capture_point"}`.
+    ExtendedCapturePoint,
+    /// `{"type": "zmp_qp"}`.
+    ZmpQp,
+}
+
+impl From<&Generator> for GeneratorName {
+    fn from(g: &Generator) -> GeneratorName {
+        match g {
+            Generator::Lipm => GeneratorName::Lipm,
+            Generator::PreviewControl(_) => GeneratorName::PreviewControl,
+            Generator::CapturePoint => GeneratorName::CapturePoint,
+            Generator::ExtendedCapturePoint(..) => GeneratorName::ExtendedCapturePoint,
+            Generator::ZmpQp(_) => GeneratorName::ZmpQp,
+        }
+    }
+}
+
 /// An iterative solver's report.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct SolverOut {
-    /// `riccati` or `clarabel`.
-    pub name: String,
-    /// Final status.
+    /// The solver.
+    pub name: SolverName,
+    /// Final status: `converged` (Riccati), or Clarabel's status (`Solved`, `AlmostSolved`, `MaxIterations`, …).
     pub status: String,
     /// Iterations.
     pub iterations: usize,
@@ -505,12 +560,16 @@ pub struct SegmentOut {
     /// End time (s).
     pub t_end_s: f64,
     /// ZMP at the start (m), x and y.
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub zmp_m: [f64; 2],
     /// ZMP velocity (m/s).
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub zmp_rate_mps: [f64; 2],
     /// CoM at the start (m).
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub com_m: [f64; 2],
     /// CoM velocity at the start (m/s).
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub com_velocity_mps: [f64; 2],
 }
 
@@ -538,10 +597,13 @@ pub struct TransferOut {
     /// End of T3 (s).
     pub t_end_s: f64,
     /// P0 (m).
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub p0_m: [f64; 2],
     /// P1 from Zhu & Thomas 2023 eq 48 (m).
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub p1_m: [f64; 2],
     /// P2 (m).
+    #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
     pub p2_m: [f64; 2],
 }
 
@@ -584,7 +646,7 @@ pub struct GaitPlanResponse {
     /// The robot's name.
     pub robot: String,
     /// The generator used.
-    pub generator: String,
+    pub generator: GeneratorName,
     /// Sample period (s).
     pub dt_s: f64,
     /// Number of samples.
@@ -666,7 +728,7 @@ fn prepare(req: &GaitPlanRequest) -> Result<(FootstepPlan, GaitSettings), Proble
             return Err(Problem::invalid("/walk", "give walk parameters (walk) or explicit footsteps (footsteps)"));
         }
     };
-    let gravity = req.gravity_mps2.unwrap_or(crate::STANDARD_GRAVITY);
+    let gravity = req.gravity_mps2;
     super::limits::SAMPLE_PERIOD.check("/dt_s", req.dt_s)?;
     super::limits::GRAVITY.check("/gravity_mps2", gravity)?;
     let positive = [("/com_height_m", req.com_height_m), ("/step_height_m", req.step_height_m)];
@@ -1036,7 +1098,7 @@ fn response(
     let foot = |f: &crate::gait::swing::FootPose| [f.x, f.y, f.z, f.yaw];
     GaitPlanResponse {
         robot: model.name().to_string(),
-        generator: settings.generator.name().to_string(),
+        generator: (&settings.generator).into(),
         dt_s: dt,
         samples: p.timeline.samples,
         initial_left: p.plan.initial_left.into(),
@@ -1102,7 +1164,10 @@ fn response(
             com_speed_end_mps: d.com_speed_start_end.1,
             solve_time_s: solve_time,
             solver: solved.solver.as_ref().map(|s| SolverOut {
-                name: s.solver.into(),
+                name: match s.solver {
+                    SolverKind::Riccati => SolverName::Riccati,
+                    SolverKind::Clarabel => SolverName::Clarabel,
+                },
                 status: s.status.clone(),
                 iterations: s.iterations,
                 residual: s.residual,

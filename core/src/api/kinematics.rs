@@ -38,6 +38,7 @@ pub struct ForwardKinematicsRequest {
     /// Feet in contact with the ground, for the support polygon
     /// (default both).
     #[serde(default = "both_feet")]
+    #[cfg_attr(feature = "openapi", schema(default = both_feet))]
     pub contact: Vec<SideName>,
     /// Also return the CoM Jacobian (default false).
     #[serde(default)]
@@ -49,6 +50,7 @@ pub struct ForwardKinematicsRequest {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Pose {
     /// Origin (m, world).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub position_m: [f64; 3],
     /// Rotation matrix, row by row: column k is the frame's k-th axis in
     /// world coordinates.
@@ -77,6 +79,7 @@ pub struct LinkPose {
     /// Link frame in the world.
     pub pose: Pose,
     /// The link's centre of mass (m, world).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub com_m: [f64; 3],
     /// The link's mass (kg).
     pub mass_kg: f64,
@@ -143,6 +146,7 @@ pub struct ForwardKinematicsResponse {
     /// Total mass (kg).
     pub total_mass_kg: f64,
     /// Whole-body centre of mass (m, world).
+    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
     pub com_m: [f64; 3],
     /// Every link, in model order (parents first).
     pub links: Vec<LinkPose>,

@@ -41,11 +41,13 @@ pub enum PointKind {
 pub struct PointsIn {
     /// What the points are (default `zmp`).
     #[serde(default = "default_kind")]
+    #[cfg_attr(feature = "openapi", schema(default = default_kind))]
     pub kind: PointKind,
     /// The points (world x–y, m): one, or a time series (at most 1,000,000).
     pub points_m: Vec<[f64; 2]>,
     /// Sample period of the series (s), in (0, 1], for the time spent outside; default 0.005.
-    #[serde(default = "default_dt")]
+    #[serde(default = "super::gait::default_dt")]
+    #[cfg_attr(feature = "openapi", schema(default = super::gait::default_dt, exclusive_minimum = 0.0, maximum = 1.0))]
     pub dt_s: f64,
     /// Support polygons (world x–y, m), each of 3 to 256 vertices spanning
     /// a positive area; each is replaced by its convex hull (so any vertex
@@ -58,10 +60,6 @@ pub struct PointsIn {
 
 fn default_kind() -> PointKind {
     PointKind::Zmp
-}
-
-fn default_dt() -> f64 {
-    0.005
 }
 
 /// What to check: given points, or a gait plan's implied ZMP and capture point.
@@ -306,9 +304,9 @@ pub struct MultibodyZmpRequest {
     #[serde(default)]
     pub trajectory: Option<Box<JointTrajectoryIn>>,
     /// Gravity (m/s²), in (0, 100], default 9.80665.
-    #[serde(default)]
-    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
-    pub gravity_mps2: Option<f64>,
+    #[serde(default = "crate::standard_gravity")]
+    #[cfg_attr(feature = "openapi", schema(default = crate::standard_gravity, exclusive_minimum = 0.0, maximum = 100.0))]
+    pub gravity_mps2: f64,
 }
 
 /// The ZMP of the whole multibody motion.
@@ -360,7 +358,7 @@ const MULTIBODY_FIELDS_PER_SAMPLE: usize = 5;
 
 /// The ZMP of the full multibody motion of a plan or a joint trajectory.
 pub fn multibody_zmp(req: MultibodyZmpRequest, ctx: &Ctx) -> Result<MultibodyZmpResponse, Problem> {
-    let gravity = limits::GRAVITY.check("/gravity_mps2", req.gravity_mps2.unwrap_or(crate::STANDARD_GRAVITY))?;
+    let gravity = limits::GRAVITY.check("/gravity_mps2", req.gravity_mps2)?;
     let per_sample = |_: &crate::model::Model| MULTIBODY_FIELDS_PER_SAMPLE;
     let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref(), &per_sample, ctx)?;
     let compare = m.planned_zmp.clone().unwrap_or_else(|| vec![[0.0; 2]; m.samples()]);
