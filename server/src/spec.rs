@@ -17,6 +17,7 @@ use gaitlab_core::parallelogram::gait::{MAX_GAIT_SAMPLES, MAX_GAIT_STEPS};
 use gaitlab_core::parallelogram::turn::MAX_TURN_SAMPLES;
 use utoipa::OpenApi as _;
 use utoipa::openapi::info::{ContactBuilder, LicenseBuilder};
+use utoipa::openapi::schema::{Discriminator, Object, Schema, SchemaType, Type};
 use utoipa::openapi::{HttpMethod, OpenApi, Ref, RefOr, ResponseBuilder, content::ContentBuilder};
 
 #[derive(utoipa::OpenApi)]
@@ -114,6 +115,7 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
         memory = config.solve_memory_bytes >> 20,
         newton = NewtonConfig::default().max_halvings + 2,
     ));
+    name_union_variants(&mut doc);
     for (path, item) in doc.paths.paths.iter_mut() {
         for (method, op) in [(HttpMethod::Get, &mut item.get), (HttpMethod::Post, &mut item.post)] {
             let Some(op) = op else { continue };
@@ -153,3 +155,104 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
     doc
 }
 
+/// Gives every variant of the wire's unions a schema of its own, named,
+/// in place of the inline objects utoipa writes for an enum's variants:
+///
+/// - internally tagged (`#[serde(tag = "type")]`: every variant an object
+///   whose tag property is one required string): the variant's tag value in
+///   PascalCase followed by the union's name without its `In`/`Spec` suffix
+///   (`GeneratorIn`'s `zmp_qp` → `ZmpQpGenerator`, `DriveSpec`'s `gear` →
+///   `GearDrive`), with a `discriminator` on the tag and `type: object`;
+/// - externally tagged (every variant an object of one required
+///   property): the union's name followed by the property's
+///   (`RobotRef`'s `{"preset": …}` → `RobotRefPreset`).
+///
+/// The wire is unchanged; generated clients get a type per variant.
+fn name_union_variants(doc: &mut OpenApi) {
+    let Some(components) = doc.components.as_mut() else { return };
+    let mut named = Vec::new();
+    for (union, schema) in components.schemas.iter_mut() {
+        let RefOr::T(Schema::OneOf(one_of)) = schema else { continue };
+        let objects: Vec<&Object> = one_of
+            .items
+            .iter()
+            .filter_map(|item| match item {
+                RefOr::T(Schema::Object(o)) => Some(o),
+                _ => None,
+            })
+            .collect();
+        if objects.len() != one_of.items.len() || objects.is_empty() {
+            continue;
+        }
+        let base = union.strip_suffix("In").or_else(|| union.strip_suffix("Spec")).unwrap_or(union);
+        let names: Vec<(String, Option<(String, String)>)> = if let Some(tag) = internal_tag(&objects) {
+            objects
+                .iter()
+                .map(|o| {
+                    let value = tag_value(o, &tag).unwrap_or_default();
+                    let pascal = pascal_case(&value);
+                    let name = if pascal.ends_with(base) { pascal } else { format!("{pascal}{base}") };
+                    (name, Some((tag.clone(), value)))
+                })
+                .collect()
+        } else if objects.iter().all(|o| o.properties.len() == 1 && o.required.len() == 1) {
+            objects.iter().map(|o| (format!("{union}{}", pascal_case(&o.required[0])), None)).collect()
+        } else {
+            continue;
+        };
+        let mut discriminator = None;
+        for (item, (name, tag)) in one_of.items.iter_mut().zip(names) {
+            if let Some((property, value)) = tag {
+                discriminator
+                    .get_or_insert_with(|| Discriminator::new(property))
+                    .mapping
+                    .insert(value, format!("#/components/schemas/{name}"));
+            }
+            let variant = std::mem::replace(item, RefOr::Ref(Ref::from_schema_name(name.clone())));
+            named.push((union.clone(), name, variant));
+        }
+        if discriminator.is_some() {
+            // Every variant is an object; saying so on the union keeps a
+            // validator that reads the discriminator from taking a string
+            // for a variant (`ActuatorRef` is a string or an `ActuatorSpec`).
+            one_of.schema_type = SchemaType::Type(Type::Object);
+        }
+        one_of.discriminator = discriminator;
+    }
+    for (union, name, variant) in named {
+        let clash = components.schemas.insert(name.clone(), variant);
+        assert!(clash.is_none(), "{union}'s variant schema {name} clashes with a schema of that name");
+    }
+}
+
+/// The property every object has as one required single-string enum (the
+/// tag of an internally tagged enum).
+fn internal_tag(objects: &[&Object]) -> Option<String> {
+    let first = objects.first()?;
+    first.required.iter().find(|p| objects.iter().all(|o| tag_value(o, p).is_some())).cloned()
+}
+
+/// The one value of `o`'s required string property `p`, if it has one.
+fn tag_value(o: &Object, p: &str) -> Option<String> {
+    if !o.required.iter().any(|r| r == p) {
+        return None;
+    }
+    match o.properties.get(p)? {
+        RefOr::T(Schema::Object(s)) => match s.enum_values.as_deref()? {
+            [serde_json::Value::String(v)] => Some(v.clone()),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+/// `zmp_qp` → `ZmpQp`.
+fn pascal_case(snake: &str) -> String {
+    snake
+        .split(['_', '-'])
+        .map(|w| {
+            let mut c = w.chars();
+            c.next().map(|f| f.to_uppercase().chain(c).collect::<String>()).unwrap_or_default()
+        })
+        .collect()
+}
