@@ -5,7 +5,8 @@
 #   ./dev.sh test    run the whole test suite
 #
 # Both install what is missing (the wasm32 target, the pinned wasm-bindgen
-# CLI, npm packages; for tests also Debian's chromium) and skip what is
+# CLI, npm packages; for tests also Debian's chromium and, in a venv under
+# target/, openapi-python-client) and skip what is
 # already there, so a second run is fast. `./dev.sh build` builds without
 # serving. Flags after `serve` go to the server (`./dev.sh serve --bind
 # 0.0.0.0:8080`).
@@ -35,6 +36,19 @@ ensure_npm() {
   if [ ! -d "$dir/node_modules" ] || [ "$dir/package-lock.json" -nt "$dir/node_modules/.package-lock.json" ]; then
     log "installing npm packages in $dir"
     (cd "$dir" && npm ci --no-audit --no-fund)
+  fi
+}
+
+# openapi-python-client (tests/generated-clients/python/requirements.txt)
+# in a venv under target/, reinstalled when the requirements change.
+PYTHON_CLIENT_VENV=target/openapi-python-client
+ensure_python_client() {
+  local req=tests/generated-clients/python/requirements.txt
+  if [ ! -x "$PYTHON_CLIENT_VENV/bin/openapi-python-client" ] || [ "$req" -nt "$PYTHON_CLIENT_VENV/.installed" ]; then
+    log "installing openapi-python-client in $PYTHON_CLIENT_VENV"
+    python3 -m venv "$PYTHON_CLIENT_VENV"
+    "$PYTHON_CLIENT_VENV/bin/pip" install --quiet --disable-pip-version-check -r "$req"
+    touch "$PYTHON_CLIENT_VENV/.installed"
   fi
 }
 
@@ -91,6 +105,8 @@ case "$cmd" in
     ensure_chromium
     ensure_npm tests/browser
     ensure_npm tests/openapi-lint
+    ensure_npm tests/generated-clients/typescript
+    ensure_python_client
     # The hardening suite runs the release binary as its own process.
     build_server
     log "checking formatting and lints"
