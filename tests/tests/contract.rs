@@ -356,3 +356,23 @@ fn a_solve_past_the_time_limit_is_a_503_problem() {
     assert_valid(&spec, &json!({"$ref": "#/components/schemas/Problem"}), &problem, "503");
     assert_eq!(server.send("GET", "/v1/robots", None, Vec::new()).0, 200);
 }
+
+/// The spec's bounds on the physical constants a request may set are the
+/// validation's own (`core::api::limits`): utoipa takes only literals, so
+/// this holds the two together.
+#[test]
+fn the_specs_maxima_are_the_validations_limits() {
+    use gaitlab_core::api::limits::{MAX_FRICTION_COEFFICIENT, MAX_GRAVITY_MPS2, MAX_SAMPLE_PERIOD_S};
+    let spec = spec();
+    let limits =
+        [("gravity_mps2", MAX_GRAVITY_MPS2), ("dt_s", MAX_SAMPLE_PERIOD_S), ("friction", MAX_FRICTION_COEFFICIENT)];
+    let mut checked = 0;
+    for (name, schema) in spec["components"]["schemas"].as_object().unwrap() {
+        for (field, max) in limits {
+            let Some(maximum) = schema["properties"][field].get("maximum") else { continue };
+            assert_eq!(maximum.as_f64(), Some(max), "{name}.{field}: maximum {maximum}, the validation allows {max}");
+            checked += 1;
+        }
+    }
+    assert!(checked >= 5, "only {checked} bounded fields found");
+}
