@@ -40,17 +40,22 @@ fn default_first_swing() -> SideName {
 #[serde(deny_unknown_fields)]
 pub struct WalkIn {
     /// Number of steps, 1–1000; the last one closes the feet side by side.
+    #[cfg_attr(feature = "openapi", schema(minimum = 1, maximum = 1000))]
     pub steps: usize,
     /// Distance between successive footprints along the path (m).
     pub step_length_m: f64,
     /// Lateral distance between the feet (m), > 0.
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
     pub step_width_m: f64,
     /// Heading change per step (rad), within ±π/2; 0 walks straight.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = 0.0, minimum = -1.5707963267948966, maximum = 1.5707963267948966))]
     pub turn_rad: f64,
     /// Single-support duration (s), > 0.
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
     pub single_support_s: f64,
     /// Double-support duration between steps (s), > 0.
+    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
     pub double_support_s: f64,
     /// The foot that swings first (default right, as in Şanlıtürk & Kocabaş 2024).
     #[serde(default = "default_first_swing")]
@@ -58,11 +63,11 @@ pub struct WalkIn {
     pub first_swing: SideName,
     /// Double support before the first step (s), default 1.
     #[serde(default = "default_initial_double_support")]
-    #[cfg_attr(feature = "openapi", schema(default = default_initial_double_support))]
+    #[cfg_attr(feature = "openapi", schema(default = default_initial_double_support, exclusive_minimum = 0.0))]
     pub initial_double_support_s: f64,
     /// Double support after the last step (s), default 1.
     #[serde(default = "default_initial_double_support")]
-    #[cfg_attr(feature = "openapi", schema(default = default_initial_double_support))]
+    #[cfg_attr(feature = "openapi", schema(default = default_initial_double_support, exclusive_minimum = 0.0))]
     pub final_double_support_s: f64,
 }
 
