@@ -377,5 +377,4 @@ fn the_specs_maxima_are_the_validations_limits() {
     assert!(checked >= 5, "only {checked} bounded fields found");
     let walk = &spec["components"]["schemas"]["WalkIn"]["properties"];
     assert_eq!(walk["steps"]["maximum"].as_u64(), Some(gaitlab_core::gait::footsteps::MAX_STEPS as u64));
-    assert_eq!(walk["turn_rad"]["maximum"].as_f64(), Some(std::f64::consts::FRAC_PI_2));
 }

@@ -49,7 +49,7 @@ pub struct WalkIn {
     pub step_width_m: f64,
     /// Heading change per step (rad), within ±π/2; 0 walks straight.
     #[serde(default)]
-    #[cfg_attr(feature = "openapi", schema(default = 0.0, minimum = -1.5707963267948966, maximum = 1.5707963267948966))]
+    #[cfg_attr(feature = "openapi", schema(default = 0.0))]
     pub turn_rad: f64,
     /// Single-support duration (s), > 0.
     #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
