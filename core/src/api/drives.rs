@@ -519,14 +519,29 @@ pub struct DriveCurve {
     pub working_range: Option<[f64; 2]>,
 }
 
+/// Whether the ankle reaches a pose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum AnkleReachOut {
+    /// Assembled, non-singular, sliders within their travel.
+    Reachable,
+    /// Assembled and non-singular, but a slider is beyond its travel.
+    OutsideTravel,
+    /// The linkage's Jacobian is singular there.
+    Singular,
+    /// The linkage cannot be assembled there.
+    NoAssembly,
+}
+
 /// One ankle pose.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct AnklePoseOut {
     /// The robot's (first, second) joint angles (rad).
     pub position_rad: [f64; 2],
-    /// `reachable`, `outside_travel`, `singular` or `no_assembly`.
-    pub reach: String,
+    /// Whether the ankle reaches it.
+    pub reach: AnkleReachOut,
     /// Slider positions (m) where assembled and non-singular.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sliders_m: Option<[f64; 2]>,
@@ -673,17 +688,19 @@ pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvalu
 /// One pose of the ankle's grid on the wire.
 fn ankle_pose_out(p: &crate::actuation::drive_sweep::AnklePose) -> AnklePoseOut {
     let (name, sliders, det) = match p.reach {
-        AnkleReach::Reachable { sliders_m, det_jacobian } => ("reachable", Some(sliders_m), Some(det_jacobian)),
-        AnkleReach::OutsideTravel { sliders_m, det_jacobian } => {
-            ("outside_travel", Some(sliders_m), Some(det_jacobian))
+        AnkleReach::Reachable { sliders_m, det_jacobian } => {
+            (AnkleReachOut::Reachable, Some(sliders_m), Some(det_jacobian))
         }
-        AnkleReach::Singular { .. } => ("singular", None, None),
-        AnkleReach::NoAssembly { .. } => ("no_assembly", None, None),
+        AnkleReach::OutsideTravel { sliders_m, det_jacobian } => {
+            (AnkleReachOut::OutsideTravel, Some(sliders_m), Some(det_jacobian))
+        }
+        AnkleReach::Singular { .. } => (AnkleReachOut::Singular, None, None),
+        AnkleReach::NoAssembly { .. } => (AnkleReachOut::NoAssembly, None, None),
     };
     let cap = p.capability;
     AnklePoseOut {
         position_rad: p.position_rad,
-        reach: name.into(),
+        reach: name,
         sliders_m: sliders,
         det_jacobian: det,
         torque_same_nm: cap.map(|c| c.torque_same_nm),
@@ -755,7 +772,7 @@ mod tests {
         assert_eq!(g.len(), 9);
         let mid = &g[4];
         assert_eq!(mid.position_rad, [0.0, 0.0]);
-        assert_eq!(mid.reach, "reachable");
+        assert_eq!(mid.reach, AnkleReachOut::Reachable);
         assert!(mid.torque_same_nm.is_some());
     }
 

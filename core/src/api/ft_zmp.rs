@@ -426,7 +426,7 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpRespo
         },
         threshold_n: query.threshold_n.unwrap_or(DEFAULT_CONTACT_THRESHOLD),
         mu: query.mu,
-        dt_s: query.dt_s.unwrap_or(0.005),
+        dt_s: query.dt_s.unwrap_or(super::gait::DEFAULT_SAMPLE_PERIOD_S),
     };
     let soles = [iso(&setup.left_sole, "/left_x_m")?, iso(&setup.right_sole, "/right_x_m")?];
     let mut readings = Vec::new();

@@ -121,14 +121,95 @@ pub struct JointLoadsIn {
     pub position: Option<Vec<Vec<f64>>>,
 }
 
+/// Which check: peak effort, RMS effort, the torque–speed envelope, peak
+/// speed, duty cycle, or holding while still.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum CheckName {
+    /// Peak effort against the peak rating.
+    Peak,
+    /// RMS effort against the continuous rating.
+    Rms,
+    /// Every sample against the torque–speed envelope.
+    TorqueSpeed,
+    /// Peak speed against the no-load speed.
+    Speed,
+    /// Time moving against the duty-cycle limit.
+    DutyCycle,
+    /// Load while still against the back-drive force.
+    Holding,
+}
+
+impl From<CheckKind> for CheckName {
+    fn from(k: CheckKind) -> Self {
+        match k {
+            CheckKind::Peak => Self::Peak,
+            CheckKind::Rms => Self::Rms,
+            CheckKind::TorqueSpeed => Self::TorqueSpeed,
+            CheckKind::Speed => Self::Speed,
+            CheckKind::DutyCycle => Self::DutyCycle,
+            CheckKind::Holding => Self::Holding,
+        }
+    }
+}
+
+/// A check's or an actuator's verdict: within its ratings, beyond them, or
+/// `not_rated` (the datasheet gives no number for it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum CheckVerdict {
+    /// Within the rating.
+    Pass,
+    /// Beyond it.
+    Fail,
+    /// No rating to hold it against.
+    NotRated,
+}
+
+impl From<Verdict> for CheckVerdict {
+    fn from(v: Verdict) -> Self {
+        match v {
+            Verdict::Pass => Self::Pass,
+            Verdict::Fail => Self::Fail,
+            Verdict::NotRated => Self::NotRated,
+        }
+    }
+}
+
+/// A joint group's or the whole sizing's verdict: `not_sized` when no
+/// actuator was given.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum SizingVerdict {
+    /// Every given actuator passes.
+    Pass,
+    /// An actuator fails (or the drive's own parts leave their range).
+    Fail,
+    /// No actuator given.
+    NotSized,
+}
+
+impl From<Verdict> for SizingVerdict {
+    /// A group's or sizing's verdict from its actuators': not rated is not a failure.
+    fn from(v: Verdict) -> Self {
+        match v {
+            Verdict::Fail => Self::Fail,
+            Verdict::Pass | Verdict::NotRated => Self::Pass,
+        }
+    }
+}
+
 /// One check.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct CheckOut {
-    /// `peak`, `rms`, `torque_speed`, `speed`, `duty_cycle` or `holding`.
-    pub check: String,
-    /// `pass`, `fail` or `not_rated` (the datasheet gives no number for it).
-    pub verdict: String,
+    /// Which check.
+    pub check: CheckName,
+    /// Its verdict.
+    pub verdict: CheckVerdict,
     /// The demand, safety factor included (N·m | N | rad/s | m/s | fraction).
     pub demand: f64,
     /// What the actuator offers.
@@ -151,8 +232,8 @@ pub struct CheckOut {
 pub struct ActuatorReportOut {
     /// The checks.
     pub checks: Vec<CheckOut>,
-    /// `pass` or `fail`.
-    pub verdict: String,
+    /// `pass` or `fail` (`not_rated` checks do not fail an actuator).
+    pub verdict: CheckVerdict,
     /// The smallest margin of the rated checks.
     pub margin: Option<f64>,
     /// Largest |effort| (N·m | N, no safety factor).
@@ -224,7 +305,7 @@ pub struct JointSizingOut {
     /// One report per actuator of the drive (two for the ankle), if one was given.
     pub reports: Vec<ActuatorReportOut>,
     /// `pass` or `fail` with an actuator, `not_sized` without.
-    pub verdict: String,
+    pub verdict: SizingVerdict,
     /// In a sentence: the verdict and what limits it.
     pub reason: String,
     /// Samples where the drive's own parts are out of range (screw or rod travel, spring force).
@@ -260,7 +341,7 @@ pub struct SizingResponse {
     /// Per joint group.
     pub joints: Vec<JointSizingOut>,
     /// `pass` if every given actuator passes, `fail` if any fails, `not_sized` if none was given.
-    pub verdict: String,
+    pub verdict: SizingVerdict,
     /// Energy of the given actuators over the motion (J).
     pub energy_j: f64,
     /// Per step (J), for a plan.
@@ -281,22 +362,14 @@ pub struct SizingResponse {
     pub warnings: Vec<Warning>,
 }
 
-fn verdict_name(v: Verdict) -> &'static str {
-    match v {
-        Verdict::Pass => "pass",
-        Verdict::Fail => "fail",
-        Verdict::NotRated => "not_rated",
-    }
-}
-
 fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: (&str, &str)) -> ActuatorReportOut {
     ActuatorReportOut {
         checks: r
             .checks
             .iter()
             .map(|c| CheckOut {
-                check: c.kind.name().into(),
-                verdict: verdict_name(c.verdict).into(),
+                check: c.kind.into(),
+                verdict: c.verdict.into(),
                 demand: c.demand,
                 available: c.available,
                 margin: c.margin,
@@ -310,7 +383,7 @@ fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: (&str, &str)) -> 
                 reason: c.reason.clone(),
             })
             .collect(),
-        verdict: verdict_name(r.overall).into(),
+        verdict: r.overall.into(),
         margin: r.margin,
         peak_effort: r.peak_effort.0,
         peak_effort_t_s: r.peak_effort.1 as f64 * dt,
@@ -403,9 +476,9 @@ pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
         let (reports, verdict) = match &res.sizing {
             Some(s) => (
                 s.reports.iter().zip(&res.mapped.speed).map(|(x, w)| report_out(x, w, dt, units)).collect(),
-                verdict_name(s.verdict),
+                s.verdict.into(),
             ),
-            None => (Vec::new(), "not_sized"),
+            None => (Vec::new(), SizingVerdict::NotSized),
         };
         let actuator = g.actuator.as_ref().map(|a| ActuatorUsed {
             id: a.id().into(),
@@ -422,7 +495,7 @@ pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
             actuator_units: [units.0.into(), units.1.into()],
             actuator,
             reports,
-            verdict: verdict.into(),
+            verdict,
             reason: res.reason,
             drive_limit_samples: res.mapped.limit_samples,
             recommendation: res.recommendation.map(|x| RecommendationOut {
@@ -437,11 +510,7 @@ pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
             actuator_speed: series.then_some(res.mapped.speed),
         });
     }
-    let verdict = match r.sized.verdict {
-        None => "not_sized",
-        Some(Verdict::Fail) => "fail",
-        Some(Verdict::Pass | Verdict::NotRated) => "pass",
-    };
+    let verdict = r.sized.verdict.map_or(SizingVerdict::NotSized, SizingVerdict::from);
     let mut warnings = Vec::new();
     if let Some(v) = supply_v {
         for (i, g) in r.groups.iter().enumerate() {
@@ -479,7 +548,7 @@ pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
         samples: n,
         dt_s: dt,
         joints,
-        verdict: verdict.into(),
+        verdict,
         energy_j: energy,
         energy_per_step_j: totals.per_step,
         energy_per_metre_j: totals.per_metre,
@@ -704,7 +773,7 @@ mod tests {
         r.joints.iter().find(|j| j.joints[0] == joint).unwrap()
     }
 
-    fn check<'a>(g: &'a JointSizingOut, name: &str) -> &'a CheckOut {
+    fn check(g: &JointSizingOut, name: CheckName) -> &CheckOut {
         g.reports[0].checks.iter().find(|c| c.check == name).unwrap()
     }
 
@@ -724,9 +793,9 @@ mod tests {
         .unwrap();
         let peak = dynamics.peaks.iter().find(|p| p.joint == "l_hip_roll").unwrap().effort.abs();
         let g = group(&r, "l_hip_roll");
-        assert_eq!(g.verdict, "pass");
-        assert_eq!(r.verdict, "pass");
-        let c = check(g, "peak");
+        assert_eq!(g.verdict, SizingVerdict::Pass);
+        assert_eq!(r.verdict, SizingVerdict::Pass);
+        let c = check(g, CheckName::Peak);
         assert!((c.margin.unwrap() - 107.0 / (1.5 * peak)).abs() < 1e-12, "{c:?} vs {peak}");
         assert!((g.reports[0].peak_effort - peak).abs() < 1e-12);
     }
@@ -741,10 +810,10 @@ mod tests {
                 .unwrap();
         let g = group(&r, "l_knee");
         let peak_qd = g.joint_speed.as_ref().unwrap()[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let c = check(g, "speed");
-        assert_eq!(c.verdict, "fail");
+        let c = check(g, CheckName::Speed);
+        assert_eq!(c.verdict, CheckVerdict::Fail);
         assert!((c.demand - peak_qd).abs() < 1e-15 && peak_qd > 1.6546, "{c:?}");
-        assert_eq!(g.verdict, "fail");
+        assert_eq!(g.verdict, SizingVerdict::Fail);
         assert!(g.reason.contains("fails"), "{}", g.reason);
     }
 
@@ -800,9 +869,9 @@ mod tests {
         assert_eq!(g.actuator.as_ref().unwrap().rating_supply_v, Some(6.0));
         assert_eq!(r.warnings[0].code, "no_rating_at_supply_voltage");
         assert!(r.warnings[0].message.contains("6 V"), "{}", r.warnings[0].message);
-        assert_eq!(check(g, "speed").margin, None);
-        assert!((check(g, "peak").margin.unwrap() - 0.9414384 / 0.3).abs() < 1e-12);
-        assert!(!check(g, "speed").reason.contains("safety factor"), "{}", check(g, "speed").reason);
+        assert_eq!(check(g, CheckName::Speed).margin, None);
+        assert!((check(g, CheckName::Peak).margin.unwrap() - 0.9414384 / 0.3).abs() < 1e-12);
+        assert!(!check(g, CheckName::Speed).reason.contains("safety factor"), "{}", check(g, CheckName::Speed).reason);
     }
 
     /// Bad requests name the field and say what is allowed.

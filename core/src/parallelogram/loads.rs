@@ -163,7 +163,7 @@ pub struct Loads {
     /// With the motion's inertia (q̇, q̈ as given).
     pub quasi_static: Efforts,
     /// Holding the pose (q̇ = q̈ = 0).
-    pub static_: Efforts,
+    pub at_rest: Efforts,
     /// The ground force on each foot in g0 \[N\] (x along the ground, z
     /// normal), quasi-static; zero for a foot in the air.
     pub ground_force: [[f64; 2]; 2],
@@ -191,7 +191,7 @@ pub fn loads(
             friction = friction.max(f[0].abs() / f[1]);
         }
     }
-    Loads { quasi_static: dynamic, static_: stat, ground_force: force_d, friction_needed: friction }
+    Loads { quasi_static: dynamic, at_rest: stat, ground_force: force_d, friction_needed: friction }
 }
 
 fn solve(
@@ -383,7 +383,7 @@ mod tests {
         let zero = Coordinates::default();
         for (contact, right) in [(Contact::Left, false), (Contact::Right, true)] {
             for slope in [0.0, 0.14, -0.14] {
-                let e = loads(&m, &q, &zero, &zero, slope, contact).static_.to_array();
+                let e = loads(&m, &q, &zero, &zero, slope, contact).at_rest.to_array();
                 let h = 1e-6;
                 for (k, ek) in e.iter().enumerate() {
                     let mut a = [q.alpha, q.beta, q.v_l, q.v_p];
@@ -412,7 +412,7 @@ mod tests {
         let d = p.dimensions;
         let q = Coordinates { alpha: 0.0, beta: 0.0, v_l: 0.05, v_p: 0.05 };
         let zero = Coordinates::default();
-        let e = loads(&m, &q, &zero, &zero, 0.0, Contact::Left).static_;
+        let e = loads(&m, &q, &zero, &zero, 0.0, Contact::Left).at_rest;
         let ms = p.masses;
         let below_z = ms.z + ms.h + ms.u_p + ms.n_p + ms.ch_p;
         // Rounding only: 1e-12 N.
@@ -426,7 +426,7 @@ mod tests {
         // horizontal x_G = x cos s − z sin s.
         let (alpha, slope) = (0.3, 8f64.to_radians());
         let q = Coordinates { alpha, beta: 0.1, v_l: 0.05, v_p: 0.05 };
-        let e = loads(&m, &q, &zero, &zero, slope, Contact::Left).static_;
+        let e = loads(&m, &q, &zero, &zero, slope, Contact::Left).at_rest;
         let above = ms.u_l + ms.z + ms.h + ms.u_p + ms.n_p + ms.ch_p;
         let lever_sum = above + 0.5 * ms.n_l;
         let (dx, dz) = (-d.l * alpha.cos(), -d.l * alpha.sin());
@@ -446,7 +446,7 @@ mod tests {
         let qdd = Coordinates { v_p: 0.5, ..zero };
         let r = loads(&m, &q, &zero, &qdd, 0.0, Contact::Left);
         let expected = (ms.u_p + ms.n_p + ms.ch_p) * 0.5;
-        assert!((r.quasi_static.v_p - r.static_.v_p - expected).abs() < 1e-12);
+        assert!((r.quasi_static.v_p - r.at_rest.v_p - expected).abs() < 1e-12);
     }
 
     #[test]

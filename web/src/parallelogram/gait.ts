@@ -349,8 +349,8 @@ export class GaitSection {
       let best = { qs: 0, qsT: 0, st: 0, who: "" };
       for (const p of r.peak_loads) {
         if (!names.includes(p.actuator)) continue;
-        if (p.quasi_static >= best.qs) best = { qs: p.quasi_static, qsT: p.quasi_static_t_s, st: Math.max(best.st, p.static_), who: p.actuator };
-        else best.st = Math.max(best.st, p.static_);
+        if (p.quasi_static >= best.qs) best = { qs: p.quasi_static, qsT: p.quasi_static_t_s, st: Math.max(best.st, p.at_rest), who: p.actuator };
+        else best.st = Math.max(best.st, p.at_rest);
       }
       return best;
     };

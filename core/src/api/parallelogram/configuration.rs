@@ -124,7 +124,7 @@ pub(super) fn contact_of(y_p: f64, support: crate::model::Side) -> Contact {
 
 fn static_loads(model: &ParallelogramModel, q: &Coordinates, slope: f64, contact: Contact) -> EffortsOut {
     let zero = Coordinates::default();
-    loads(model, q, &zero, &zero, slope, contact).static_.into()
+    loads(model, q, &zero, &zero, slope, contact).at_rest.into()
 }
 
 pub(super) fn configuration_out(

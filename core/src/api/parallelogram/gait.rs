@@ -154,7 +154,7 @@ pub struct PeakLoad {
     /// Its time (s).
     pub quasi_static_t_s: f64,
     /// Largest |effort| holding each pose at rest (N·m | N).
-    pub static_: f64,
+    pub at_rest: f64,
     /// `N·m` or `N`.
     pub unit: String,
 }
@@ -308,7 +308,7 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<Pa
     let s = &g.samples;
     let pts = |f: &dyn Fn(&GaitSample) -> SagittalPoint| s.iter().map(f).map(|p| [p.x, p.z]).collect::<Vec<[f64; 2]>>();
     let quasi = EffortSeries::of(s.iter().map(|x| x.loads.quasi_static));
-    let stat = EffortSeries::of(s.iter().map(|x| x.loads.static_));
+    let stat = EffortSeries::of(s.iter().map(|x| x.loads.at_rest));
     let coordinates = CoordinateSeries::of(s.iter().map(|x| x.configuration.coordinates));
     let rates = CoordinateSeries::of(s.iter().map(|x| x.rates));
     let t: Vec<f64> = s.iter().map(|x| x.t).collect();
@@ -319,7 +319,7 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<Pa
             actuator: name.into(),
             quasi_static: v,
             quasi_static_t_s: t.get(k).copied().unwrap_or(0.0),
-            static_: st.iter().fold(0.0f64, |a, v| a.max(v.abs())),
+            at_rest: st.iter().fold(0.0f64, |a, v| a.max(v.abs())),
             unit: unit.into(),
         }
     };
@@ -417,6 +417,7 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<Pa
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::api::sizing::SizingVerdict;
 
     #[test]
     fn gait_sizes_the_four_actuators_on_the_same_loads() {
@@ -430,7 +431,7 @@ mod tests {
             assert!((e - peak.quasi_static).abs() < 1e-12 * peak.quasi_static.max(1.0), "{e} vs {peak:?}");
         }
         // The paper's ankle servo holds the preset's ankle loads.
-        assert_eq!(r.sizing.joints[0].verdict, "pass", "{}", r.sizing.joints[0].reason);
+        assert_eq!(r.sizing.joints[0].verdict, SizingVerdict::Pass, "{}", r.sizing.joints[0].reason);
         assert!(r.min_margin_m > 0.0 && r.base_height_range_m[1] - r.base_height_range_m[0] < 1e-15);
     }
 }

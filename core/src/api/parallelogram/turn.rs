@@ -107,6 +107,17 @@ pub struct ParallelogramTurnRequest {
     pub supply_v: Option<f64>,
 }
 
+/// Where a turn's yaw inertia comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum YawInertiaSourceOut {
+    /// From the model's point masses and sole plates: a lower bound.
+    Computed,
+    /// Given in the request.
+    Given,
+}
+
 /// A turn: the pad servo's angle and torque over time and its sizing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -124,7 +135,7 @@ pub struct ParallelogramTurnResponse {
     /// The yaw inertia used (kg·m²).
     pub yaw_inertia_kg_m2: f64,
     /// `computed` (point masses and sole plates: a lower bound) or `given`.
-    pub yaw_inertia_source: String,
+    pub yaw_inertia_source: YawInertiaSourceOut,
     /// The point masses' part of the computed inertia (kg·m²).
     pub yaw_inertia_points_kg_m2: f64,
     /// The sole plates' part (kg·m²).
@@ -263,10 +274,9 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest, ctx: &Ctx) -> Result<Pa
         torque_nm: torque,
         yaw_inertia_kg_m2: t.yaw_inertia,
         yaw_inertia_source: match t.yaw_inertia_source {
-            YawInertiaSource::Computed => "computed",
-            YawInertiaSource::Given => "given",
-        }
-        .into(),
+            YawInertiaSource::Computed => YawInertiaSourceOut::Computed,
+            YawInertiaSource::Given => YawInertiaSourceOut::Given,
+        },
         yaw_inertia_points_kg_m2: t.inertia.point_masses,
         yaw_inertia_soles_kg_m2: t.inertia.soles,
         cog_offset_m: t.inertia.cog_offset,
@@ -288,6 +298,7 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest, ctx: &Ctx) -> Result<Pa
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::api::sizing::SizingVerdict;
 
     #[test]
     fn turn_is_the_cores_and_the_hs82mg_passes() {
@@ -295,8 +306,8 @@ mod tests {
         // closed form, 1e-9 relative), and the HS-82MG's verdict.
         let r = parallelogram_turn(serde_json::from_str("{}").unwrap(), &Ctx::detached()).unwrap();
         assert!((r.peak_torque_nm / 1.2433063874141854e-3 - 1.0).abs() < 1e-9, "{}", r.peak_torque_nm);
-        assert_eq!(r.sizing.joints[0].verdict, "pass", "{}", r.sizing.joints[0].reason);
+        assert_eq!(r.sizing.joints[0].verdict, SizingVerdict::Pass, "{}", r.sizing.joints[0].reason);
         assert!(!r.pad_slips);
-        assert_eq!(r.yaw_inertia_source, "computed");
+        assert_eq!(r.yaw_inertia_source, YawInertiaSourceOut::Computed);
     }
 }
