@@ -159,8 +159,8 @@ pub struct InverseDynamicsResponse {
 
 /// Gravity for inverse dynamics, standard gravity when not given (sizing's
 /// request still carries it as an `Option`).
-pub(crate) fn gravity(g: Option<f64>) -> Result<f64, Problem> {
-    super::limits::GRAVITY_OR_ZERO.check("/gravity_mps2", g.unwrap_or(crate::STANDARD_GRAVITY))
+pub(crate) fn gravity(g: f64) -> Result<f64, Problem> {
+    super::limits::GRAVITY_OR_ZERO.check("/gravity_mps2", g)
 }
 
 /// Inverse dynamics of a resolved motion, with the error as a problem.
@@ -226,7 +226,7 @@ const DYNAMICS_FIELDS_PER_SAMPLE: usize = 25;
 
 /// The joint torques, foot wrenches and CoPs of a plan or a trajectory.
 pub fn inverse_dynamics(req: InverseDynamicsRequest, ctx: &Ctx) -> Result<InverseDynamicsResponse, Problem> {
-    let g = gravity(Some(req.gravity_mps2))?;
+    let g = gravity(req.gravity_mps2)?;
     let params = req.contact.unwrap_or_default().params("/contact")?;
     let per_sample = |model: &Model| model.nq() + DYNAMICS_FIELDS_PER_SAMPLE;
     let m = resolve_motion(req.plan.as_deref(), req.trajectory.as_deref(), &per_sample, ctx)?;

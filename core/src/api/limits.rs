@@ -605,7 +605,7 @@ mod tests {
         let mut l = l;
         l.loads.as_mut().unwrap().effort = vec![vec![0.0; 10]; 100_000];
         assert_eq!(pointer(api::size_actuators(l.clone(), &ctx).map(drop)), "/loads/effort");
-        l.series = Some(false);
+        l.series = false;
         assert!(api::size_actuators(l, &ctx).is_ok(), "without its series the reply fits");
     }
 }

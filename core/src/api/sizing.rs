@@ -33,6 +33,16 @@ use serde::{Deserialize, Serialize};
 /// Default safety factor: a common design rule for actuators.
 pub const DEFAULT_SAFETY_FACTOR: f64 = 1.5;
 
+/// [`DEFAULT_SAFETY_FACTOR`], as serde and the schema take a default.
+pub(crate) fn default_safety_factor() -> f64 {
+    DEFAULT_SAFETY_FACTOR
+}
+
+/// `true`, as serde and the schema take a default.
+fn yes() -> bool {
+    true
+}
+
 /// One joint (or the two joints of a parallel ankle) with its drive and actuator.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -82,21 +92,25 @@ pub struct SizingRequest {
     /// The joints to size; default every joint, direct drive, recommendation only.
     #[serde(default)]
     pub joints: Vec<JointSizingIn>,
-    /// Multiplies every demand (≥ 1), default 1.5.
-    #[serde(default)]
-    pub safety_factor: Option<f64>,
+    /// Multiplies every demand (≥ 1).
+    #[serde(default = "default_safety_factor")]
+    #[cfg_attr(feature = "openapi", schema(default = default_safety_factor, minimum = 1.0))]
+    pub safety_factor: f64,
     /// Supply voltage (V): picks the rating; default each actuator's strongest.
     #[serde(default)]
     pub supply_v: Option<f64>,
-    /// Recommend the lightest passing catalogue actuator per joint, default true.
-    #[serde(default)]
-    pub recommend: Option<bool>,
-    /// Include the per-sample joint and actuator series (for plots), default true.
-    #[serde(default)]
-    pub series: Option<bool>,
-    /// Gravity (m/s², along −z), in [0, 100], default 9.80665.
-    #[serde(default)]
-    pub gravity_mps2: Option<f64>,
+    /// Recommend the lightest passing catalogue actuator per joint.
+    #[serde(default = "yes")]
+    #[cfg_attr(feature = "openapi", schema(default = yes))]
+    pub recommend: bool,
+    /// Include the per-sample joint and actuator series (for plots).
+    #[serde(default = "yes")]
+    #[cfg_attr(feature = "openapi", schema(default = yes))]
+    pub series: bool,
+    /// Gravity (m/s², along −z), in [0, 100].
+    #[serde(default = "crate::standard_gravity")]
+    #[cfg_attr(feature = "openapi", schema(default = crate::standard_gravity, minimum = 0.0, maximum = 100.0))]
+    pub gravity_mps2: f64,
     /// Contact settings of the inverse dynamics.
     #[serde(default)]
     pub contact: Option<ContactIn>,
@@ -399,8 +413,7 @@ fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: (&str, &str)) -> 
 
 /// The safety factor (default 1.5) and supply voltage of a sizing, checked;
 /// problems point under `at` (`""` for a sizing request itself).
-pub(crate) fn check_settings(safety_factor: Option<f64>, supply_v: Option<f64>, at: &str) -> Result<f64, Problem> {
-    let sf = safety_factor.unwrap_or(DEFAULT_SAFETY_FACTOR);
+pub(crate) fn check_settings(sf: f64, supply_v: Option<f64>, at: &str) -> Result<f64, Problem> {
     if !(sf.is_finite() && sf >= 1.0) {
         return Err(Problem::invalid(format!("{at}/safety_factor"), "must be a finite number ≥ 1 (1 = no margin)"));
     }
@@ -568,7 +581,7 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
     let params = req.contact.unwrap_or_default().params("/contact")?;
     // The reply's series per sample: each sized joint's effort and speed,
     // its actuators' (at most one per joint), and an unrealisable entry.
-    let series = req.series.unwrap_or(true);
+    let series = req.series;
     let per_sample = |joints: usize| {
         let sized = if req.joints.is_empty() { joints } else { req.joints.iter().map(|g| g.joints.len()).sum() };
         3 + if series { 4 * sized } else { 0 }
@@ -661,7 +674,7 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
         tau: &loads.tau,
     };
     let settings = SizingSettings { safety_factor: sf, supply_v: req.supply_v, dt: loads.dt };
-    let candidates = req.recommend.unwrap_or(true).then(catalog);
+    let candidates = req.recommend.then(catalog);
     let sized = size_groups(&specs, &view, &settings, candidates, ctx.cancel).map_err(|e| match e {
         SizeGroupsError::Drive { group, error } => {
             Problem::invalid(format!("/joints/{group}/drive"), error.to_string())

@@ -7,6 +7,7 @@
 // restores every joint's drive and actuator and re-sizes.
 import { DEFAULT_EFFORT_UNITS, type EffortUnits } from "../shared/format";
 import { decodeState, encodeState } from "../shared/permalink";
+import { SPEC_DEFAULTS } from "../spec-defaults";
 import type { ActuatorSpec, DriveSpec, GaitPlanRequest, JointSizingIn, SizingRequest } from "../shared/schema";
 
 export type DriveType = DriveSpec["type"];
@@ -67,8 +68,8 @@ export const SIZING_PRESETS: readonly SizingPreset[] = [
   },
 ];
 
-/** The safety factor of the presets (and the core's default). */
-export const DEFAULT_SAFETY_FACTOR = 1.5;
+/** The safety factor of the presets: the core's default. */
+export const DEFAULT_SAFETY_FACTOR: number = SPEC_DEFAULTS.SizingRequest.safety_factor;
 
 /**
  * The FORREST knee motor of Zhu & Thomas 2023, implied by Table 2 (195 N·m and 1.65 rad/s at the

@@ -14,6 +14,11 @@ import { type FieldSpec, getPointer, numberField, readNumber, setPointer } from 
 import { GENERATOR_LIST, type GeneratorSpec, generatorSpec } from "./generators";
 import type { GaitInput } from "./state";
 import type { ComIkIn, ComIkMethod, FieldError, GaitPlanRequest, GeneratorIn, RobotModel, RobotRef } from "../shared/schema";
+import { SPEC_DEFAULTS } from "../spec-defaults";
+
+/** The core's defaults of the plan's and the walk's fields, for placeholders. */
+const PLAN = SPEC_DEFAULTS.GaitPlanRequest;
+const WALK = SPEC_DEFAULTS.WalkIn;
 
 const WALK_FIELDS: FieldSpec[] = [
   { pointer: "/walk/steps", label: "Steps", unit: "count", step: 1, title: "Number of steps, 1–1000; the last one closes the feet side by side." },
@@ -22,15 +27,15 @@ const WALK_FIELDS: FieldSpec[] = [
   { pointer: "/walk/turn_rad", label: "Turn per step", unit: "deg", step: 1, placeholder: "0", title: "Heading change per step, within ±90°; 0 walks straight." },
   { pointer: "/walk/single_support_s", label: "Single support", unit: "s", step: 0.05, title: "Single-support (swing) duration of each step." },
   { pointer: "/walk/double_support_s", label: "Double support", unit: "s", step: 0.05, title: "Double-support duration between steps." },
-  { pointer: "/walk/initial_double_support_s", label: "Initial double support", unit: "s", step: 0.1, placeholder: "1", title: "Double support before the first step; default 1 s." },
-  { pointer: "/walk/final_double_support_s", label: "Final double support", unit: "s", step: 0.1, placeholder: "1", title: "Double support after the last step; default 1 s." },
+  { pointer: "/walk/initial_double_support_s", label: "Initial double support", unit: "s", step: 0.1, placeholder: String(WALK.initial_double_support_s), title: `Double support before the first step; default ${WALK.initial_double_support_s} s.` },
+  { pointer: "/walk/final_double_support_s", label: "Final double support", unit: "s", step: 0.1, placeholder: String(WALK.final_double_support_s), title: `Double support after the last step; default ${WALK.final_double_support_s} s.` },
 ];
 
 const BODY_FIELDS: FieldSpec[] = [
   { pointer: "/com_height_m", label: "CoM height", unit: "mm", step: 5, title: "Walking CoM height above the ground (the pendulum length)." },
-  { pointer: "/step_height_m", label: "Step height", unit: "mm", step: 5, placeholder: "50", title: "Swing-foot apex height; default 50 mm." },
-  { pointer: "/dt_s", label: "Sample period dt", unit: "ms", step: 1, placeholder: "5", title: "Sample period; default 5 ms. A plan has at most 60,000 samples." },
-  { pointer: "/gravity_mps2", label: "Gravity", unit: "mps2", step: 0.01, placeholder: "9.80665", title: "Gravity along −z; default 9.80665 m/s²." },
+  { pointer: "/step_height_m", label: "Step height", unit: "mm", step: 5, placeholder: String(PLAN.step_height_m * 1000), title: `Swing-foot apex height; default ${PLAN.step_height_m * 1000} mm.` },
+  { pointer: "/dt_s", label: "Sample period dt", unit: "ms", step: 1, placeholder: String(PLAN.dt_s * 1000), title: `Sample period; default ${PLAN.dt_s * 1000} ms. A plan has at most 60,000 samples.` },
+  { pointer: "/gravity_mps2", label: "Gravity", unit: "mps2", step: 0.01, placeholder: String(PLAN.gravity_mps2), title: `Gravity along −z; default ${PLAN.gravity_mps2} m/s².` },
 ];
 
 const FIRST_SWING = "/walk/first_swing";

@@ -30,9 +30,10 @@ pub struct ParallelogramActuatorsIn {
     /// is the paper's own 24.5 N rating).
     #[serde(default)]
     pub linear: Option<ActuatorRef>,
-    /// Multiplies every demand (≥ 1), default 1.5.
-    #[serde(default)]
-    pub safety_factor: Option<f64>,
+    /// Multiplies every demand (≥ 1).
+    #[serde(default = "super::super::sizing::default_safety_factor")]
+    #[cfg_attr(feature = "openapi", schema(default = super::super::sizing::default_safety_factor, minimum = 1.0))]
+    pub safety_factor: f64,
     /// Supply voltage (V), default 6 (the paper's ratings are at 6 V).
     #[serde(default)]
     pub supply_v: Option<f64>,

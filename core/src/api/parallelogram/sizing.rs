@@ -70,7 +70,7 @@ pub(super) fn actuator_for(r: &ActuatorRef, drive: &Drive, at: &str, described: 
 
 /// The safety factor and supply voltage (default the paper's 6 V), checked
 /// under `at`.
-pub(super) fn settings(safety_factor: Option<f64>, supply_v: Option<f64>, at: &str) -> Result<(f64, f64), Problem> {
+pub(super) fn settings(safety_factor: f64, supply_v: Option<f64>, at: &str) -> Result<(f64, f64), Problem> {
     let supply_v = supply_v.unwrap_or(PAPER_SUPPLY_V);
     Ok((check_settings(safety_factor, Some(supply_v), at)?, supply_v))
 }

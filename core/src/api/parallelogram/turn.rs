@@ -98,9 +98,10 @@ pub struct ParallelogramTurnRequest {
     /// The pad servo: a catalogue id or inline; default `hitec_hs82mg` (the paper's).
     #[serde(default)]
     pub actuator: Option<ActuatorRef>,
-    /// Multiplies every demand (≥ 1), default 1.5.
-    #[serde(default)]
-    pub safety_factor: Option<f64>,
+    /// Multiplies every demand (≥ 1).
+    #[serde(default = "super::super::sizing::default_safety_factor")]
+    #[cfg_attr(feature = "openapi", schema(default = super::super::sizing::default_safety_factor, minimum = 1.0))]
+    pub safety_factor: f64,
     /// Supply voltage (V), default 6.
     #[serde(default)]
     #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
