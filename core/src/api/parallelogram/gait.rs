@@ -18,7 +18,7 @@ use crate::parallelogram::{Coordinates, Joint, Part, Quantity, SagittalPoint};
 use serde::{Deserialize, Serialize};
 
 /// The actuators to size a gait's loads against.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 #[serde(deny_unknown_fields)]
 pub struct ParallelogramActuatorsIn {
@@ -37,6 +37,14 @@ pub struct ParallelogramActuatorsIn {
     /// Supply voltage (V), default 6 (the paper's ratings are at 6 V).
     #[serde(default)]
     pub supply_v: Option<f64>,
+}
+
+impl Default for ParallelogramActuatorsIn {
+    /// The paper's actuators at the default safety factor: what an absent
+    /// `actuators` means.
+    fn default() -> Self {
+        Self { ankle: None, linear: None, safety_factor: super::super::sizing::default_safety_factor(), supply_v: None }
+    }
 }
 
 /// A static gait (Fig. 10): every field has the preset gait's default.
