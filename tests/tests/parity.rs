@@ -117,6 +117,16 @@ fn calls() -> Vec<Call> {
             }),
         ));
     }
+    // The CSV plan: its cells compared as numbers (below), to the JSON
+    // plan's strict tolerance (no joints, whose rates have looser bounds).
+    calls.push(call(
+        "gait_plan_csv",
+        json!({
+            "robot": {"preset": "itu-biped"},
+            "walk": {"steps": 2, "step_length_m": 0.3, "step_width_m": 0.065, "single_support_s": 0.8, "double_support_s": 0.2},
+            "com_height_m": 0.45, "step_height_m": 0.075, "generator": {"type": "preview_control"}
+        }),
+    ));
     calls.extend([
         // An unreachable step, CoM IK through a plan, CoM IK on its own.
         call(
@@ -217,6 +227,25 @@ fn calls() -> Vec<Call> {
     calls
 }
 
+/// A CSV reply as rows of cells, each a number where it parses as one, so
+/// that the comparison holds the numbers to their tolerances; any other
+/// reply as it is.
+fn cells(v: Value) -> Value {
+    match v {
+        Value::String(text) if text.contains(',') => text
+            .lines()
+            .map(|row| {
+                row.split(',')
+                    .map(|c| {
+                        c.parse::<f64>().ok().and_then(serde_json::Number::from_f64).map_or(json!(c), Value::Number)
+                    })
+                    .collect::<Value>()
+            })
+            .collect(),
+        other => other,
+    }
+}
+
 #[test]
 fn server_and_wasm_give_equal_answers() {
     let calls = calls();
@@ -226,22 +255,17 @@ fn server_and_wasm_give_equal_answers() {
     for (call, w) in calls.iter().zip(&wasm) {
         let http = server.call(call);
         assert_eq!(http.status, w.status, "{}: HTTP {} vs WASM {}", call.op, http.body, w.body);
-        let (h, w) = (deterministic(http.body.clone()), deterministic(w.body.clone()));
+        let (h, w) = (cells(deterministic(http.body.clone())), cells(deterministic(w.body.clone())));
         if let Some(d) = json_diff_with(&h, &w, 1e-12, 1e-15, &LOOSER) {
             panic!("{}: HTTP and WASM differ at {d}", call.op);
         }
         // The server is a shell around core: its answers are core's, exactly.
         let core = call_core(call);
-        assert_eq!((http.status, h), (core.status, deterministic(core.body)), "{}", call.op);
+        assert_eq!((http.status, h), (core.status, cells(deterministic(core.body))), "{}", call.op);
     }
     // The list covers successes and failures, and every operation.
     assert!(wasm.iter().any(|a| a.status == 422) && wasm.iter().any(|a| a.status == 404));
     for op in gaitlab_core::api::OPERATIONS {
-        // Known gap: the CSV plan's text needs a cell-by-cell numeric
-        // comparison across builds (the JSON plan's parity covers its numbers).
-        if op.name == "gait_plan_csv" {
-            continue;
-        }
         assert!(calls.iter().any(|c| c.op == op.name), "parity does not cover {}", op.name);
     }
 }
