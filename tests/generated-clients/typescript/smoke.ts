@@ -31,8 +31,7 @@ const request: GaitPlanRequest = {
   generator: { type: "extended_capture_point" },
 };
 const planned = await client.POST("/v1/gait/plan", { body: request });
-// The plan's 200 is JSON, or CSV when asked for with `Accept: text/csv`.
-if (!planned.data || typeof planned.data === "string") throw new Error(`gait plan: ${JSON.stringify(planned.error)}`);
+if (!planned.data) throw new Error(`gait plan: ${JSON.stringify(planned.error)}`);
 const plan = planned.data;
 const generator: components["schemas"]["GeneratorName"] = plan.generator;
 if (generator !== "extended_capture_point") throw new Error(`generator ${generator}`);
