@@ -397,6 +397,27 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpRespo
     };
     let header_line = header.position();
     let names: Vec<&str> = header.iter().collect();
+    let known = |name: &str| {
+        name == "t_s"
+            || ["left_", "right_"].iter().any(|p| {
+                name.strip_prefix(p).is_some_and(|rest| WRENCH_COLUMNS.contains(&rest) || POSE_COLUMNS.contains(&rest))
+            })
+    };
+    if let Some((i, twice)) = names.iter().enumerate().find(|(i, n)| names[..*i].contains(n)) {
+        let first = names.iter().position(|n| n == twice).unwrap_or(i) + 1;
+        return Err(csv_error(
+            header_line,
+            format!("column '{twice}' appears twice (columns {first} and {}); give each column once", i + 1),
+        ));
+    }
+    if let Some(bad) = names.iter().find(|n| !known(n)) {
+        return Err(csv_error(
+            header_line,
+            format!(
+                "unknown column '{bad}'; columns are t_s, left_/right_ + fx_n fy_n fz_n mx_nm my_nm mz_nm, and optionally x_m y_m yaw_rad"
+            ),
+        ));
+    }
     let col = |name: String| names.iter().position(|n| *n == name);
     let wrench_cols = |side: &str| -> Result<Option<[usize; 6]>, Problem> {
         let found: Vec<Option<usize>> = WRENCH_COLUMNS.iter().map(|c| col(format!("{side}_{c}"))).collect();
@@ -532,6 +553,10 @@ mod tests {
         assert!(p.detail.starts_with("CSV line 5: column left_fz_n: 'x100' is not a finite number"), "{}", p.detail);
         let p = zmp("t_s,left_fz_n\n").unwrap_err();
         assert!(p.detail.starts_with("CSV line 1: the left foot needs all six columns"), "{}", p.detail);
+        let p = zmp("t_s,left_fz\n0,1\n").unwrap_err();
+        assert!(p.detail.starts_with("CSV line 1: unknown column 'left_fz'"), "{}", p.detail);
+        let p = zmp("\u{feff}\"t_s\",t_s\n0,0\n").unwrap_err();
+        assert!(p.detail.starts_with("CSV line 1: column 't_s' appears twice (columns 1 and 2)"), "{}", p.detail);
         let p = zmp("").unwrap_err();
         assert!(p.detail.contains("the CSV is empty"), "{}", p.detail);
         let p = zmp(&PLAIN.replace("0,0,0,100,0,-2,0", "0,0,0,100,0,-2")).unwrap_err();
