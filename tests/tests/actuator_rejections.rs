@@ -37,6 +37,12 @@ fn every_actuator_rejection_points_at_its_field_on_all_three_paths() {
         ("inverse: too few samples", "inverse_dynamics", json!({"trajectory": standing(2)}), "/trajectory/q"),
         ("inverse: support length", "inverse_dynamics", json!({"trajectory": short_support}), "/trajectory/support"),
         (
+            "inverse: negative contact threshold",
+            "inverse_dynamics",
+            json!({"plan": walk(), "contact": {"min_normal_force_n": -1.0}}),
+            "/contact/min_normal_force_n",
+        ),
+        (
             "inverse: no friction",
             "inverse_dynamics",
             json!({"plan": walk(), "contact": {"friction": 0.0}}),
@@ -156,6 +162,19 @@ fn every_actuator_rejection_points_at_its_field_on_all_three_paths() {
             json!({"drive": {"type": "parallel_ankle", "joint_signs": [1.0, 0.5]}, "range": [-0.1, 0.1]}),
             "/drive/joint_signs/1",
         ),
+        (
+            "drive: zero effort limit",
+            "evaluate_drive",
+            json!({"drive": {"type": "direct"}, "range": [0.0, 1.0], "actuator_limits": {"effort": 0.0, "speed": 1.0}}),
+            "/actuator_limits/effort",
+        ),
+        (
+            "drive: negative speed limit",
+            "evaluate_drive",
+            json!({"drive": {"type": "direct"}, "range": [0.0, 1.0], "actuator_limits": {"effort": 1.0, "speed": -1.0}}),
+            "/actuator_limits/speed",
+        ),
+        ("size: zero supply", "size_actuators", json!({"loads": loads(), "supply_v": 0.0}), "/supply_v"),
         (
             "size: safety factor below 1",
             "size_actuators",

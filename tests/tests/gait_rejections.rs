@@ -129,6 +129,26 @@ fn every_gait_rejection_points_at_its_field_on_all_three_paths() {
     };
     let more: Vec<(&str, &str, Value, &str)> = vec![
         (
+            "gait with a zero Newton tolerance",
+            "gait_plan",
+            request(|r| r["com_ik"] = json!({"method": "newton", "tolerance_m": 0.0})),
+            "/com_ik/tolerance_m",
+        ),
+        ("gait with no CoM height", "gait_plan", request(|r| r["com_height_m"] = json!(0.0)), "/com_height_m"),
+        ("gait with a negative lift", "gait_plan", request(|r| r["step_height_m"] = json!(-0.01)), "/step_height_m"),
+        (
+            "gait with a zero ramp-in",
+            "gait_plan",
+            request(|r| r["generator"] = json!({"type": "extended_capture_point", "ramp_in_s": 0.0})),
+            "/generator/ramp_in_s",
+        ),
+        (
+            "gait with a negative initial CoM height",
+            "gait_plan",
+            request(|r| r["generator"] = json!({"type": "extended_capture_point", "initial_com_height_m": -0.7})),
+            "/generator/initial_com_height_m",
+        ),
+        (
             "gait with a bad CCGD step",
             "gait_plan",
             request(|r| r["com_ik"] = json!({"method": "ccgd", "step_m": 0.0})),

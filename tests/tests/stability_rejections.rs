@@ -76,6 +76,12 @@ fn every_stability_rejection_points_at_its_field_on_all_three_paths() {
             "/readings/0/left/force_n/2",
         ),
         (
+            "ft-zmp: zero contact threshold",
+            "ft_zmp",
+            json!({"setup": {"threshold_n": 0.0}, "readings": [{"left": {"force_n": [0.0, 0.0, 10.0], "torque_nm": [0.0, 0.0, 0.0]}}]}),
+            "/setup/threshold_n",
+        ),
+        (
             "ft-zmp: bad mu",
             "ft_zmp",
             json!({"setup": {"mu": -1.0}, "readings": [{"left": {"force_n": [0.0, 0.0, 10.0], "torque_nm": [0.0, 0.0, 0.0]}}]}),
@@ -158,6 +164,12 @@ fn every_stability_rejection_points_at_its_field_on_all_three_paths() {
             "push: after the end",
             "push_test",
             json!({"plan": walk(), "push": {"impulse_ns": 1.0, "t_s": 60.0}}),
+            "/push/t_s",
+        ),
+        (
+            "push: before the start",
+            "push_test",
+            json!({"plan": walk(), "push": {"impulse_ns": 1.0, "t_s": -0.1}}),
             "/push/t_s",
         ),
         (

@@ -7,6 +7,7 @@ use super::kinematics::{finite_origin, joint_vector};
 use super::memory::Work;
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
+use super::validate::{Bound, finite, finite_points};
 use super::{Ctx, Warning};
 use crate::kinematics::{center_of_mass, forward_kinematics};
 use crate::model::{Data, Side};
@@ -161,12 +162,8 @@ pub fn static_check(req: StaticRequest, _ctx: &Ctx) -> Result<StaticResponse, Pr
     let (cog, support) = match (&req.pose, req.cog_m, &req.support_polygon_m) {
         (Some(p), None, None) => pose_support(p, &mut warnings)?,
         (None, Some(c), Some(poly)) => {
-            if let Some(i) = c.iter().position(|v| !v.is_finite()) {
-                return Err(Problem::invalid(format!("/cog_m/{i}"), "must be a finite number"));
-            }
-            if let Some(i) = poly.iter().position(|v| !v.iter().all(|x| x.is_finite())) {
-                return Err(Problem::invalid(format!("/support_polygon_m/{i}"), "must be finite numbers"));
-            }
+            finite("/cog_m", &c)?;
+            finite_points("/support_polygon_m", poly)?;
             (Point3::from(c), poly.iter().map(|&[x, y]| Point2::new(x, y)).collect())
         }
         _ => return Err(Problem::invalid("/pose", "give a pose, or cog_m with support_polygon_m")),
@@ -426,12 +423,8 @@ pub fn push_test(req: PushRequest, ctx: &Ctx) -> Result<PushResponse, Problem> {
         controller.gain = k;
     }
     let p = &req.push;
-    if !(p.t_s.is_finite() && p.t_s >= 0.0) {
-        return Err(Problem::invalid("/push/t_s", "must be a finite time ≥ 0"));
-    }
-    if !(p.impulse_ns.is_finite() && p.impulse_ns >= 0.0) {
-        return Err(Problem::invalid("/push/impulse_ns", "must be a finite number ≥ 0"));
-    }
+    Bound::non_negative("s").check("/push/t_s", p.t_s)?;
+    Bound::non_negative("N·s").check("/push/impulse_ns", p.impulse_ns)?;
     let sample = (p.t_s / settings.dt).round() as usize;
     let direction = [p.direction_rad.cos(), p.direction_rad.sin()];
     let mut trace = PushTrace::default();

@@ -9,6 +9,7 @@ use super::limits::{MAX_OUTPUT_VALUES, admit_output, check_com_ik_work, output_v
 use super::memory::Work;
 use super::model::{Origin, RobotRef};
 use super::problem::{Problem, ProblemKind};
+use super::validate::{finite, finite_points};
 use super::{Ctx, Warning};
 use crate::gait::joints::{ComIkSettings, initial_base};
 use crate::kinematics::com_ik::{ComIk, ComIkError, ComIkTarget};
@@ -108,21 +109,18 @@ pub fn com_ik(req: ComIkRequest, ctx: &Ctx) -> Result<ComIkResponse, Problem> {
         "/com_m",
         &format!("{n} targets × {per} numbers: give at most {} targets", MAX_OUTPUT_VALUES / per),
     )?;
-    for (k, c) in req.com_m.iter().enumerate() {
-        if let Some(i) = c.iter().position(|v| !v.is_finite()) {
-            return Err(Problem::invalid(format!("/com_m/{k}/{i}"), "must be a finite number"));
-        }
-    }
+    finite_points("/com_m", &req.com_m)?;
     let left = finite_origin(&req.left_sole, "/left_sole")?;
     let right = finite_origin(&req.right_sole, "/right_sole")?;
-    let base_rotation = finite_origin(&Origin { xyz_m: [0.0; 3], rpy_rad: req.base_rpy_rad }, "/base")
-        .map_err(|_| Problem::invalid("/base_rpy_rad", "must be finite numbers"))?
-        .rotation;
+    finite("/base_rpy_rad", &req.base_rpy_rad)?;
+    let base_rotation = Origin { xyz_m: [0.0; 3], rpy_rad: req.base_rpy_rad }.to_isometry().rotation;
     let mut ik = ComIk::new(&model)
         .map_err(|e| Problem::field(ProblemKind::Infeasible, "/robot", format!("CoM IK cannot be set up: {e}")))?;
     let mut base = match req.initial_base_m {
-        Some(b) if b.iter().all(|v| v.is_finite()) => Vector3::from(b),
-        Some(_) => return Err(Problem::invalid("/initial_base_m", "must be finite numbers")),
+        Some(b) => {
+            finite("/initial_base_m", &b)?;
+            Vector3::from(b)
+        }
         None => initial_base(&model, &Vector3::from(req.com_m[0])),
     };
     let mut q = vec![0.0; model.nq()];

@@ -16,6 +16,7 @@ use super::actuators::ActuatorSpec;
 use super::catalog::find;
 use super::json;
 use super::problem::Problem;
+use super::validate::Bound;
 use crate::actuation::ball_screw_knee::KneeParams;
 use crate::actuation::catalog::{Actuator, ActuatorProblem};
 use crate::actuation::drive_sweep::{PeakLimits, SweepError, default_range, peak_limits, sweep_ankle, sweep_curve};
@@ -610,11 +611,8 @@ pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvalu
             Some(peak_limits(&a, req.supply_v))
         }
         (None, Some(l)) => {
-            for (f, v) in [("effort", l.effort), ("speed", l.speed)] {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(Problem::invalid(format!("/actuator_limits/{f}"), "must be a finite number > 0"));
-                }
-            }
+            Bound::positive("N·m | N").check("/actuator_limits/effort", l.effort)?;
+            Bound::positive("rad/s | m/s").check("/actuator_limits/speed", l.speed)?;
             Some(PeakLimits { effort: l.effort, speed: Some(l.speed) })
         }
         (None, None) => None,

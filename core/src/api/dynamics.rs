@@ -8,6 +8,7 @@ use super::cancel::{Cancel, cancelled};
 use super::gait::GaitPlanRequest;
 use super::motion::{JointTrajectoryIn, ResolvedMotion, resolve_motion};
 use super::problem::{Problem, ProblemKind};
+use super::validate::Bound;
 use crate::dynamics::contact::{ContactParams, FootWrench};
 use crate::dynamics::inverse::{
     InverseDynamicsError, InverseDynamicsInput, InverseDynamicsTrajectory, Unrealisable, inverse_dynamics_trajectory,
@@ -49,9 +50,7 @@ impl ContactIn {
         let d = ContactParams::default();
         let p = ContactParams { friction: self.friction, min_normal_force: self.min_normal_force_n, ..d };
         super::limits::FRICTION.check(&format!("{at}/friction"), p.friction)?;
-        if !(p.min_normal_force.is_finite() && p.min_normal_force >= 0.0) {
-            return Err(Problem::invalid(format!("{at}/min_normal_force_n"), "must be a finite number ≥ 0"));
-        }
+        Bound::non_negative("N").check(&format!("{at}/min_normal_force_n"), p.min_normal_force)?;
         Ok(p)
     }
 }

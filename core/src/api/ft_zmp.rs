@@ -10,6 +10,7 @@ use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
 use super::memory::Work;
 use super::model::Origin;
 use super::problem::{Problem, ProblemKind};
+use super::validate::{Bound, finite};
 use crate::model::Side;
 use crate::stability::friction::{FrictionVerdict, friction_check};
 use crate::stability::ft_zmp::{
@@ -216,12 +217,7 @@ pub fn ft_zmp(req: FtZmpRequest, ctx: &Ctx) -> Result<FtZmpResponse, Problem> {
         for (i, (side, w)) in [("left", r.left), ("right", r.right)].into_iter().enumerate() {
             if let Some(w) = w {
                 for (field, v) in [("force_n", w.force_n), ("torque_nm", w.torque_nm)] {
-                    if let Some(j) = v.iter().position(|x| !x.is_finite()) {
-                        return Err(Problem::invalid(
-                            format!("/readings/{k}/{side}/{field}/{j}"),
-                            "must be a finite number",
-                        ));
-                    }
+                    finite(&format!("/readings/{k}/{side}/{field}"), &v)?;
                 }
                 pair[i].wrench = Wrench { force: Vector3::from(w.force_n), torque: Vector3::from(w.torque_nm) };
             }
@@ -246,13 +242,9 @@ fn compute(
     at: &str,
     cancel: &Cancel,
 ) -> Result<FtZmpResponse, Problem> {
-    if !(setup.threshold_n.is_finite() && setup.threshold_n > 0.0) {
-        return Err(Problem::invalid(format!("{at}/threshold_n"), "must be a finite number > 0"));
-    }
+    Bound::positive("N").check(&format!("{at}/threshold_n"), setup.threshold_n)?;
     super::limits::SAMPLE_PERIOD.check(&format!("{at}/dt_s"), setup.dt_s)?;
-    if let Some(mu) = setup.mu {
-        super::limits::FRICTION.check(&format!("{at}/mu"), mu)?;
-    }
+    super::limits::FRICTION.check_opt(&format!("{at}/mu"), setup.mu)?;
     let sensors = FtSensors {
         sensor_in_sole: [
             iso(&setup.left_sensor, &format!("{at}/left_sensor"))?,

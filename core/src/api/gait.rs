@@ -9,6 +9,7 @@ use super::limits::{MAX_ZMP_QP_SAMPLES, check_com_ik_work, check_output, output_
 use super::memory::{self, Work};
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
+use super::validate::Bound;
 use super::{Ctx, Warning};
 use crate::gait::extended_capture_point::EcpParams;
 use crate::gait::footsteps::{FootPlacement, FootstepPlan, Step, WalkParameters};
@@ -260,9 +261,7 @@ impl ComIkIn {
     /// The core settings, or the problem with a pointer under `at`.
     pub(crate) fn settings(&self, at: &str) -> Result<ComIkSettings, Problem> {
         for (field, v) in [("tolerance_m", self.tolerance_m), ("step_m", self.step_m)] {
-            if v.is_some_and(|v| !(v.is_finite() && v > 0.0)) {
-                return Err(Problem::invalid(format!("{at}/{field}"), "must be a finite number > 0"));
-            }
+            Bound::positive("m").check_opt(&format!("{at}/{field}"), v)?;
         }
         if self.max_iterations.is_some_and(|m| m == 0 || m > 100_000) {
             return Err(Problem::invalid(format!("{at}/max_iterations"), "must be between 1 and 100000"));
@@ -733,13 +732,8 @@ fn prepare(req: &GaitPlanRequest) -> Result<(FootstepPlan, GaitSettings), Proble
     let gravity = req.gravity_mps2;
     super::limits::SAMPLE_PERIOD.check("/dt_s", req.dt_s)?;
     super::limits::GRAVITY.check("/gravity_mps2", gravity)?;
-    let positive = [("/com_height_m", req.com_height_m), ("/step_height_m", req.step_height_m)];
-    for (pointer, v) in positive {
-        let ok = v.is_finite() && (v > 0.0 || (pointer == "/step_height_m" && v == 0.0));
-        if !ok {
-            return Err(Problem::invalid(pointer, format!("{v} must be a finite number > 0")));
-        }
-    }
+    Bound::positive("m").check("/com_height_m", req.com_height_m)?;
+    Bound::non_negative("m").check("/step_height_m", req.step_height_m)?;
     if plan.end / req.dt_s >= MAX_PLAN_SAMPLES.min(MAX_SAMPLES) as f64 {
         return Err(Problem::invalid(
             "/dt_s",
@@ -775,11 +769,8 @@ fn prepare(req: &GaitPlanRequest) -> Result<(FootstepPlan, GaitSettings), Proble
             })
         }
         GeneratorIn::ExtendedCapturePoint { ramp_in_s, initial_com_height_m } => {
-            for (field, v) in [("ramp_in_s", ramp_in_s), ("initial_com_height_m", initial_com_height_m)] {
-                if v.is_some_and(|v| !(v.is_finite() && v > 0.0)) {
-                    return Err(Problem::invalid(format!("/generator/{field}"), "must be a finite number > 0"));
-                }
-            }
+            Bound::positive("s").check_opt("/generator/ramp_in_s", *ramp_in_s)?;
+            Bound::positive("m").check_opt("/generator/initial_com_height_m", *initial_com_height_m)?;
             Generator::ExtendedCapturePoint(EcpParams { ramp_in: *ramp_in_s }, *initial_com_height_m)
         }
         GeneratorIn::ZmpQp { margin_m, zmp_weight, jerk_weight } => Generator::ZmpQp(ZmpQpParams {

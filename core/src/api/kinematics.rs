@@ -3,6 +3,7 @@
 
 use super::model::{Origin, RobotRef, SideName};
 use super::problem::{Problem, pointer_token};
+use super::validate::{FINITE, finite};
 use super::{Ctx, Warning};
 use crate::kinematics::{center_of_mass, com_jacobian, forward_kinematics as fk};
 use crate::model::{Data, Model, Side};
@@ -177,9 +178,7 @@ pub(crate) fn joint_vector(
         let j = model
             .joint_index(name)
             .ok_or_else(|| Problem::invalid(&at, format!("no joint '{name}' in robot '{}'", model.name())))?;
-        if !value.is_finite() {
-            return Err(Problem::invalid(&at, "joint position must be finite"));
-        }
+        FINITE.check(&at, value)?;
         let limits = &model.joints()[j].limits;
         let below = limits.lower.is_some_and(|lo| value < lo);
         let above = limits.upper.is_some_and(|hi| value > hi);
@@ -202,9 +201,7 @@ pub(crate) fn joint_vector(
 /// Checks that every number of an origin is finite.
 pub(crate) fn finite_origin(origin: &Origin, pointer: &str) -> Result<Isometry3<f64>, Problem> {
     for (field, v) in [("xyz_m", origin.xyz_m), ("rpy_rad", origin.rpy_rad)] {
-        if let Some(i) = v.iter().position(|x| !x.is_finite()) {
-            return Err(Problem::invalid(format!("{pointer}/{field}/{i}"), "must be a finite number"));
-        }
+        finite(&format!("{pointer}/{field}"), &v)?;
     }
     Ok(origin.to_isometry())
 }

@@ -54,6 +54,7 @@
 use super::Ctx;
 use super::memory::{self, Work};
 use super::problem::Problem;
+use super::validate::Bound;
 use crate::gait::joints::ComIkSettings;
 use crate::model::Model;
 
@@ -276,54 +277,16 @@ fn grouped(v: f64) -> String {
     out
 }
 
-/// A physical input's allowed range, for a 422 that states it.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Bound {
-    /// Lowest value.
-    pub lo: f64,
-    /// Whether `lo` itself is excluded.
-    pub lo_open: bool,
-    /// Highest value (included).
-    pub hi: f64,
-    /// The unit, for the message (`""` if none).
-    pub unit: &'static str,
-}
-
 /// Gravity (m/s²): (0, 100].
-pub(crate) const GRAVITY: Bound = Bound { lo: 0.0, lo_open: true, hi: MAX_GRAVITY_MPS2, unit: " m/s²" };
+pub(crate) const GRAVITY: Bound = Bound::range(0.0, true, MAX_GRAVITY_MPS2, "m/s²");
 /// Gravity where zero means a weightless motion (inverse dynamics): [0, 100].
-pub(crate) const GRAVITY_OR_ZERO: Bound = Bound { lo_open: false, ..GRAVITY };
+pub(crate) const GRAVITY_OR_ZERO: Bound = Bound::range(0.0, false, MAX_GRAVITY_MPS2, "m/s²");
 /// A friction coefficient: (0, 10].
-pub(crate) const FRICTION: Bound = Bound { lo: 0.0, lo_open: true, hi: MAX_FRICTION_COEFFICIENT, unit: "" };
+pub(crate) const FRICTION: Bound = Bound::range(0.0, true, MAX_FRICTION_COEFFICIENT, "");
+/// A safety factor on the loads: ≥ 1.
+pub(crate) const SAFETY_FACTOR: Bound = Bound::at_least(1.0, "").meaning("1 = no margin");
 /// A sample period (s): (0, 1].
-pub(crate) const SAMPLE_PERIOD: Bound = Bound { lo: 0.0, lo_open: true, hi: MAX_SAMPLE_PERIOD_S, unit: " s" };
-
-impl Bound {
-    /// `Ok(v)` if `v` is finite and within the range, else a 422 at
-    /// `pointer` saying what is allowed.
-    pub(crate) fn check(&self, pointer: &str, v: f64) -> Result<f64, super::Problem> {
-        let above = if self.lo_open { v > self.lo } else { v >= self.lo };
-        if v.is_finite() && above && v <= self.hi {
-            return Ok(v);
-        }
-        let open = if self.lo_open { "(" } else { "[" };
-        Err(super::Problem::invalid(
-            pointer,
-            format!(
-                "{} is outside the allowed range: a finite number in {open}{}, {}]{}",
-                short(v),
-                self.lo,
-                self.hi,
-                self.unit
-            ),
-        ))
-    }
-}
-
-/// A number for a message: `1e308` rather than its 309 digits.
-pub(crate) fn short(v: f64) -> String {
-    if v != 0.0 && v.is_finite() && !(1e-4..1e6).contains(&v.abs()) { format!("{v:e}") } else { format!("{v}") }
-}
+pub(crate) const SAMPLE_PERIOD: Bound = Bound::range(0.0, true, MAX_SAMPLE_PERIOD_S, "s");
 
 /// Most CoM IK work one request may ask for, in link-evaluations: the
 /// targets (or plan samples) × the evaluations each may take at its

@@ -53,6 +53,7 @@ pub mod robots;
 pub mod sizing;
 pub mod stability;
 pub mod urdf;
+mod validate;
 
 pub use actuators::{ActuatorList, list_actuators};
 pub use balance::{PushRequest, PushResponse, StaticRequest, StaticResponse, push_test, static_check};

@@ -10,6 +10,7 @@ use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
 use super::memory::Work;
 use super::model::RobotRef;
 use super::problem::Problem;
+use super::validate::{finite, finite_points};
 use crate::gait::joints::{differentiate, joint_trajectory};
 use crate::gait::timeline::Support;
 use crate::kinematics::forward_kinematics;
@@ -214,6 +215,7 @@ fn from_trajectory(
                 format!("{} values for {} joints", row.len(), columns.len()),
             ));
         }
+        finite(&format!("/trajectory/q/{k}"), row)?;
         for (&j, &v) in columns.iter().zip(row) {
             q[k * nq + j] = v;
         }
@@ -231,17 +233,8 @@ fn from_trajectory(
         }
     }
     super::limits::SAMPLE_PERIOD.check("/trajectory/dt_s", tr.dt_s)?;
-    if let Some(k) = q.iter().position(|v| !v.is_finite()) {
-        return Err(Problem::invalid(format!("/trajectory/q/{}", k / nq.max(1)), "must be finite numbers"));
-    }
-    for (field, bad) in [
-        ("base_m", tr.base_m.iter().position(|p| p.iter().any(|v| !v.is_finite()))),
-        ("base_yaw_rad", base_yaw.iter().position(|v| !v.is_finite())),
-    ] {
-        if let Some(k) = bad {
-            return Err(Problem::invalid(format!("/trajectory/{field}/{k}"), "must be finite numbers"));
-        }
-    }
+    finite_points("/trajectory/base_m", &tr.base_m)?;
+    finite("/trajectory/base_yaw_rad", &base_yaw)?;
     let (mut qd, mut qdd) = (vec![0.0; n * nq], vec![0.0; n * nq]);
     differentiate(&q, nq, n, tr.dt_s, &mut qd, &mut qdd);
     let support = match &tr.support {

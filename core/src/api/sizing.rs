@@ -16,10 +16,12 @@ use super::catalog::catalog;
 use super::drives::{ActuatorRef, DriveSpec};
 use super::dynamics::{ContactIn, UnrealisableOut, gravity, solve_dynamics, unrealisable_reason};
 use super::gait::GaitPlanRequest;
+use super::limits::SAFETY_FACTOR;
 use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
 use super::memory::Work;
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
+use super::validate::{Bound, finite};
 use super::{Ctx, Warning};
 use crate::actuation::EffortKind;
 use crate::actuation::group_sizing::{
@@ -414,15 +416,8 @@ fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: (&str, &str)) -> 
 /// The safety factor (default 1.5) and supply voltage of a sizing, checked;
 /// problems point under `at` (`""` for a sizing request itself).
 pub(crate) fn check_settings(sf: f64, supply_v: Option<f64>, at: &str) -> Result<f64, Problem> {
-    if !(sf.is_finite() && sf >= 1.0) {
-        return Err(Problem::invalid(format!("{at}/safety_factor"), "must be a finite number ≥ 1 (1 = no margin)"));
-    }
-    if let Some(v) = supply_v
-        && !(v.is_finite() && v > 0.0)
-    {
-        return Err(Problem::invalid(format!("{at}/supply_v"), "must be a finite number > 0 (V)"));
-    }
-    Ok(sf)
+    Bound::positive("V").check_opt(&format!("{at}/supply_v"), supply_v)?;
+    SAFETY_FACTOR.check(&format!("{at}/safety_factor"), sf)
 }
 
 /// A group's joints that do not fit its drive, at `/joints/{i}` (`at`).
@@ -746,9 +741,7 @@ fn given(l: &JointLoadsIn) -> Result<Given, Problem> {
                     format!("{} values for {nj} joints", row.len()),
                 ));
             }
-            if let Some(j) = row.iter().position(|v| !v.is_finite()) {
-                return Err(Problem::invalid(format!("/loads/{field}/{k}/{j}"), "must be a finite number"));
-            }
+            finite(&format!("/loads/{field}/{k}"), row)?;
             out.extend_from_slice(row);
         }
         Ok(out)

@@ -9,6 +9,7 @@ use super::limits::{MAX_POLYGONS, MAX_SERIES_SAMPLES, MAX_VERTICES};
 use super::memory::Work;
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
+use super::validate::{FINITE, finite_points};
 use crate::stability::multibody_zmp::{MotionError, ZmpTrajectory, multibody_zmp_trajectory};
 use crate::stability::polygon::{GEOMETRY_TOLERANCE, convex_hull, signed_area};
 use crate::stability::zmp_check::{SeriesCheck, check_series};
@@ -152,14 +153,7 @@ const PLAN_CHECK_FIELDS_PER_SAMPLE: usize = 5;
 
 /// Checks points, or a gait plan, against support polygons.
 pub fn zmp_check(req: ZmpCheckRequest, ctx: &Ctx) -> Result<ZmpCheckResponse, Problem> {
-    if let Some(r) = req.required_margin_m
-        && !r.is_finite()
-    {
-        return Err(Problem::invalid(
-            "/required_margin_m",
-            "must be a finite number (negative allows that much outside)",
-        ));
-    }
+    FINITE.meaning("negative allows that much outside").check_opt("/required_margin_m", req.required_margin_m)?;
     match (req.points, req.plan) {
         (Some(p), None) => check_points(p, req.required_margin_m, ctx),
         (None, Some(plan)) => {
@@ -204,9 +198,7 @@ fn check_points(p: PointsIn, required: Option<f64>, ctx: &Ctx) -> Result<ZmpChec
     if n == 0 || n > MAX_SERIES_SAMPLES {
         return Err(Problem::invalid("/points/points_m", format!("{n} points; give 1 to {MAX_SERIES_SAMPLES}")));
     }
-    if let Some(k) = p.points_m.iter().position(|q| !q.iter().all(|v| v.is_finite())) {
-        return Err(Problem::invalid(format!("/points/points_m/{k}"), "must be finite numbers"));
-    }
+    finite_points("/points/points_m", &p.points_m)?;
     limits::SAMPLE_PERIOD.check("/points/dt_s", p.dt_s)?;
     if p.polygons_m.is_empty() || p.polygons_m.len() > MAX_POLYGONS {
         return Err(Problem::invalid(
@@ -232,9 +224,7 @@ fn check_points(p: PointsIn, required: Option<f64>, ctx: &Ctx) -> Result<ZmpChec
                 format!("{} vertices; a support polygon needs 3 to {MAX_VERTICES}", poly.len()),
             ));
         }
-        if let Some(j) = poly.iter().position(|q| !q.iter().all(|v| v.is_finite())) {
-            return Err(Problem::invalid(format!("{at}/{j}"), "must be finite numbers"));
-        }
+        finite_points(&at, poly)?;
         let hull = convex_hull(&to_points(poly));
         if hull.len() < 3 || signed_area(&hull) <= GEOMETRY_TOLERANCE {
             return Err(Problem::invalid(

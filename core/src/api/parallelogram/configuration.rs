@@ -178,7 +178,7 @@ pub fn parallelogram_configuration(req: ConfigurationRequest, _ctx: &Ctx) -> Res
             "/x_p_m",
             format!(
                 "x_P = {} m cannot be reached: with the legs within their angle range it must be within [{}, {reach}] m",
-                super::super::limits::short(req.x_p_m),
+                super::super::validate::short(req.x_p_m),
                 -reach
             ),
         ));
