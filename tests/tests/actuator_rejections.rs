@@ -91,6 +91,39 @@ fn every_actuator_rejection_points_at_its_field_on_all_three_paths() {
                    "child_point_m": [0.1, 0.0], "retracted_length_m": 0.1}}}),
             "/drive/geometry/parent_point_m",
         ),
+        // Each drive parameter reaches its field through one typed match
+        // (`api/drives.rs::spec_field`).
+        (
+            "drive: a linear link whose stroke cannot reach its pins",
+            "evaluate_drive",
+            json!({"drive": {"type": "linear_link", "geometry": {"type": "revolute", "parent_point_m": [0.1, 0.0],
+                   "child_point_m": [0.0, 0.05], "retracted_length_m": 1.0}}, "range": [0.0, 0.1]}),
+            "/drive/geometry/retracted_length_m",
+        ),
+        (
+            "drive: a linear link with no stroke",
+            "evaluate_drive",
+            json!({"drive": {"type": "linear_link", "stroke_m": 0.0}, "range": [0.0, 0.1]}),
+            "/drive/stroke_m",
+        ),
+        (
+            "drive: an ankle whose rods are too short",
+            "evaluate_drive",
+            json!({"drive": {"type": "parallel_ankle", "rod_length_m": 0.001}, "range": [-0.1, 0.1]}),
+            "/drive/rod_length_m",
+        ),
+        (
+            "drive: an ankle with a reversed slider travel",
+            "evaluate_drive",
+            json!({"drive": {"type": "parallel_ankle", "slider_travel_m": [0.1, 0.0]}, "range": [-0.1, 0.1]}),
+            "/drive/slider_travel_m",
+        ),
+        (
+            "drive: a knee with an efficiency above 1",
+            "evaluate_drive",
+            json!({"drive": {"type": "ball_screw_knee", "efficiency": {"forward": 1.5, "backward": 0.9}}, "range": [-1.0, -0.1]}),
+            "/drive/efficiency",
+        ),
         (
             "drive: an array for the drive",
             "evaluate_drive",

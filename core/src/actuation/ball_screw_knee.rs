@@ -70,7 +70,7 @@
 //!   is optional (no travel check by default).
 
 use super::triangle::{self, Triangle};
-use super::{ActuatorLoad, ActuatorState, DriveError, Efficiency, JointState, LimitFlags};
+use super::{ActuatorLoad, ActuatorState, DriveError, DriveParam, Efficiency, JointState, LimitFlags};
 use std::f64::consts::PI;
 
 /// Thigh pivot A in the knee frame \[m\] (Zhu & Thomas 2023 eq 1).
@@ -200,23 +200,24 @@ impl BallScrewKnee {
     /// force > 0; efficiencies in (0, 1]; a screw range, if any, with
     /// 0 < min < max.
     pub fn new(params: KneeParams) -> Result<BallScrewKnee, DriveError> {
-        let triangle = Triangle::new(params.thigh_point_m, params.calf_point_m, "thigh_point_m", "calf_point_m")?;
-        super::positive(params.screw_pitch_m, "screw_pitch_m")?;
+        let triangle =
+            Triangle::new(params.thigh_point_m, params.calf_point_m, DriveParam::ThighPoint, DriveParam::CalfPoint)?;
+        super::positive(params.screw_pitch_m, DriveParam::ScrewPitch)?;
         let k = params.spring_stiffness_n_per_m;
         if !(k.is_finite() && k >= 0.0) {
             return Err(DriveError::Parameter {
-                field: "spring_stiffness_n_per_m",
+                field: DriveParam::SpringStiffness,
                 value: k,
                 expected: "finite and ≥ 0",
             });
         }
-        super::positive(params.spring_max_force_n, "spring_max_force_n")?;
-        params.efficiency.validate("efficiency")?;
+        super::positive(params.spring_max_force_n, DriveParam::SpringMaxForce)?;
+        params.efficiency.validate(DriveParam::Efficiency)?;
         if let Some([lo, hi]) = params.screw_length_range_m {
-            super::positive(lo, "screw_length_range_m")?;
+            super::positive(lo, DriveParam::ScrewLengthRange)?;
             if !(hi.is_finite() && hi > lo) {
                 return Err(DriveError::Parameter {
-                    field: "screw_length_range_m",
+                    field: DriveParam::ScrewLengthRange,
                     value: hi,
                     expected: "a maximum above the minimum",
                 });
@@ -361,10 +362,14 @@ impl BallScrewKnee {
         range: [f64; 2],
         samples: usize,
     ) -> Result<Vec<KneeCurvePoint>, DriveError> {
-        super::positive(motor.torque_nm, "motor.torque_nm")?;
-        super::positive(motor.speed_rad_s, "motor.speed_rad_s")?;
+        super::positive(motor.torque_nm, DriveParam::MotorTorque)?;
+        super::positive(motor.speed_rad_s, DriveParam::MotorSpeed)?;
         if samples < 2 {
-            return Err(DriveError::Parameter { field: "samples", value: samples as f64, expected: "at least 2" });
+            return Err(DriveError::Parameter {
+                field: DriveParam::Samples,
+                value: samples as f64,
+                expected: "at least 2",
+            });
         }
         let p = self.params.screw_pitch_m;
         let step = (range[1] - range[0]) / (samples - 1) as f64;

@@ -18,7 +18,7 @@
 //! of unpublished ratio); replace it with the catalogue's curve at the
 //! operating point.
 
-use super::{ActuatorLoad, ActuatorState, DriveError, Efficiency, JointState, LimitFlags};
+use super::{ActuatorLoad, ActuatorState, DriveError, DriveParam, Efficiency, JointState, LimitFlags};
 
 /// Assumed efficiency of a harmonic drive: 80 % motoring, 70 %
 /// back-driven (see the module doc; not from a catalogue).
@@ -54,8 +54,8 @@ pub struct GearDrive {
 impl GearDrive {
     /// Checks the ratio (finite, > 0) and the efficiencies.
     pub fn new(params: GearParams) -> Result<GearDrive, DriveError> {
-        super::positive(params.ratio, "ratio")?;
-        params.efficiency.validate("efficiency")?;
+        super::positive(params.ratio, DriveParam::Ratio)?;
+        params.efficiency.validate(DriveParam::Efficiency)?;
         Ok(GearDrive { params })
     }
 
@@ -129,7 +129,10 @@ mod tests {
     /// Bad parameters and inputs are errors.
     #[test]
     fn rejects_bad_input() {
-        assert!(matches!(GearDrive::new(GearParams::ideal(0.0)), Err(DriveError::Parameter { field: "ratio", .. })));
+        assert!(matches!(
+            GearDrive::new(GearParams::ideal(0.0)),
+            Err(DriveError::Parameter { field: DriveParam::Ratio, .. })
+        ));
         assert!(GearDrive::new(GearParams::ideal(f64::INFINITY)).is_err());
         let g = GearDrive::new(GearParams::ideal(10.0)).unwrap();
         let nan = JointState { position: 0.0, velocity: f64::NAN, effort: 1.0 };

@@ -44,7 +44,7 @@
 //! catalogue, not of this linkage.
 
 use super::triangle::Triangle;
-use super::{ActuatorLoad, ActuatorState, DriveError, Efficiency, EffortKind, JointState, LimitFlags};
+use super::{ActuatorLoad, ActuatorState, DriveError, DriveParam, Efficiency, EffortKind, JointState, LimitFlags};
 use std::f64::consts::PI;
 
 /// Stroke of the L12 variant the catalogue holds \[m\]: 100 mm.
@@ -156,22 +156,26 @@ impl LinearLink {
     /// the knee, retracted length > 0 and a stroke that some pose on the
     /// working branch reaches; efficiencies in (0, 1].
     pub fn new(params: LinearLinkParams) -> Result<LinearLink, DriveError> {
-        super::positive(params.stroke_m, "stroke_m")?;
-        params.efficiency.validate("efficiency")?;
+        super::positive(params.stroke_m, DriveParam::Stroke)?;
+        params.efficiency.validate(DriveParam::Efficiency)?;
         let kind = match params.geometry {
             LinkGeometry::Prismatic { extension_at_zero_m: value } => {
                 if !value.is_finite() {
-                    return Err(DriveError::Parameter { field: "extension_at_zero_m", value, expected: "finite" });
+                    return Err(DriveError::Parameter {
+                        field: DriveParam::ExtensionAtZero,
+                        value,
+                        expected: "finite",
+                    });
                 }
                 Kind::Prismatic { extension_at_zero_m: value }
             }
             LinkGeometry::Revolute { parent_point_m, child_point_m, retracted_length_m } => {
-                let t = Triangle::new(parent_point_m, child_point_m, "parent_point_m", "child_point_m")?;
-                super::positive(retracted_length_m, "retracted_length_m")?;
+                let t = Triangle::new(parent_point_m, child_point_m, DriveParam::ParentPoint, DriveParam::ChildPoint)?;
+                super::positive(retracted_length_m, DriveParam::RetractedLength)?;
                 let (a, b) = (t.fixed_radius, t.moving_radius);
                 if retracted_length_m >= a + b || retracted_length_m + params.stroke_m <= (a - b).abs() {
                     return Err(DriveError::Parameter {
-                        field: "retracted_length_m",
+                        field: DriveParam::RetractedLength,
                         value: retracted_length_m,
                         expected: "a stroke that overlaps the pin distances the joint can make, (|a − b|, a + b)",
                     });

@@ -178,7 +178,7 @@ impl Efficiency {
 
     /// Checks both efficiencies are in (0, 1]; `field` names the parameter
     /// in the error.
-    pub fn validate(&self, field: &'static str) -> Result<(), DriveError> {
+    pub fn validate(&self, field: DriveParam) -> Result<(), DriveError> {
         for value in [self.forward, self.backward] {
             if !(value.is_finite() && value > 0.0 && value <= 1.0) {
                 return Err(DriveError::Parameter { field, value, expected: "an efficiency in (0, 1]" });
@@ -210,14 +210,100 @@ impl Efficiency {
     }
 }
 
+/// A drive parameter an error names: a typed quantity, so that the API
+/// maps each to its field of the request with one exhaustive match.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DriveParam {
+    /// A gear's ratio.
+    Ratio,
+    /// A drive's forward/backward efficiency.
+    Efficiency,
+    /// The servo horn's mounting offset \[rad\].
+    MountingOffset,
+    /// The knee screw's pitch \[m\].
+    ScrewPitch,
+    /// A spring's stiffness \[N/m\].
+    SpringStiffness,
+    /// A spring's largest force \[N\].
+    SpringMaxForce,
+    /// The knee screw's length range \[m\].
+    ScrewLengthRange,
+    /// The knee screw's pivot on the thigh \[m\].
+    ThighPoint,
+    /// The knee screw's pivot on the calf \[m\].
+    CalfPoint,
+    /// A linear actuator's stroke \[m\].
+    Stroke,
+    /// A prismatic link's extension at q = 0 \[m\].
+    ExtensionAtZero,
+    /// A revolute link's pin on the parent \[m\].
+    ParentPoint,
+    /// A revolute link's pin on the child \[m\].
+    ChildPoint,
+    /// A revolute link's pin-to-pin length, retracted \[m\].
+    RetractedLength,
+    /// The ankle's rod attachment points on the foot \[m\].
+    FootPoints,
+    /// The ankle's slider lines \[m\].
+    SliderLines,
+    /// The ankle's rod length \[m\].
+    RodLength,
+    /// The ankle's drum radii \[m\].
+    DrumRadius,
+    /// The ankle's slider travel \[m\].
+    SliderTravel,
+    /// A motor's torque limit \[N·m\].
+    MotorTorque,
+    /// A motor's speed limit \[rad/s\].
+    MotorSpeed,
+    /// The ankle motors' torque and speed limits.
+    MotorLimits,
+    /// A sample count.
+    Samples,
+    /// An actuator's rotor inertia or moving mass.
+    ActuatorInertia,
+}
+
+impl DriveParam {
+    /// Its name in messages (`"screw_pitch_m"`).
+    pub fn name(self) -> &'static str {
+        match self {
+            DriveParam::Ratio => "ratio",
+            DriveParam::Efficiency => "efficiency",
+            DriveParam::MountingOffset => "mounting_offset_rad",
+            DriveParam::ScrewPitch => "screw_pitch_m",
+            DriveParam::SpringStiffness => "spring_stiffness_n_per_m",
+            DriveParam::SpringMaxForce => "spring_max_force_n",
+            DriveParam::ScrewLengthRange => "screw_length_range_m",
+            DriveParam::ThighPoint => "thigh_point_m",
+            DriveParam::CalfPoint => "calf_point_m",
+            DriveParam::Stroke => "stroke_m",
+            DriveParam::ExtensionAtZero => "extension_at_zero_m",
+            DriveParam::ParentPoint => "parent_point_m",
+            DriveParam::ChildPoint => "child_point_m",
+            DriveParam::RetractedLength => "retracted_length_m",
+            DriveParam::FootPoints => "foot_points_m",
+            DriveParam::SliderLines => "slider_lines_m",
+            DriveParam::RodLength => "rod_length_m",
+            DriveParam::DrumRadius => "drum_radius_m",
+            DriveParam::SliderTravel => "slider_travel_m",
+            DriveParam::MotorTorque => "motor.torque_nm",
+            DriveParam::MotorSpeed => "motor.speed_rad_s",
+            DriveParam::MotorLimits => "motor limits",
+            DriveParam::Samples => "samples",
+            DriveParam::ActuatorInertia => "actuator_inertia",
+        }
+    }
+}
+
 /// What is wrong with a drive's parameters or inputs, or why a pose
 /// cannot be mapped.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum DriveError {
     /// A parameter is out of its domain.
     Parameter {
-        /// The parameter (`"screw_pitch_m"`, `"efficiency"`, …).
-        field: &'static str,
+        /// The parameter.
+        field: DriveParam,
         /// The value given (one coordinate for a point).
         value: f64,
         /// What it must be.
@@ -287,7 +373,9 @@ pub enum AnkleSingularity {
 impl fmt::Display for DriveError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match *self {
-            Self::Parameter { field, value, expected } => write!(f, "{field} must be {expected}, got {value}"),
+            Self::Parameter { field, value, expected } => {
+                write!(f, "{} must be {expected}, got {value}", field.name())
+            }
             Self::NonFinite { field } => write!(f, "{field} is not finite"),
             Self::Dimension { field, expected, got } => {
                 write!(f, "{field} needs {expected} entries for this drive, got {got}")
@@ -498,7 +586,7 @@ pub(crate) fn check_inertia(value: f64) -> Result<(), DriveError> {
     if value.is_finite() && value >= 0.0 {
         Ok(())
     } else {
-        Err(DriveError::Parameter { field: "actuator_inertia", value, expected: "finite and ≥ 0" })
+        Err(DriveError::Parameter { field: DriveParam::ActuatorInertia, value, expected: "finite and ≥ 0" })
     }
 }
 
@@ -508,7 +596,7 @@ pub(crate) fn finite(value: f64, field: &'static str) -> Result<f64, DriveError>
 }
 
 /// A positive finite parameter.
-pub(crate) fn positive(value: f64, field: &'static str) -> Result<(), DriveError> {
+pub(crate) fn positive(value: f64, field: DriveParam) -> Result<(), DriveError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
@@ -558,10 +646,10 @@ mod tests {
         assert_eq!(e.actuator_effort(10.0, 0.0).1, PowerFlow::Motoring);
         assert_eq!(e.joint_effort(12.5, 1.0), (10.0, PowerFlow::Motoring));
         assert_eq!(e.joint_effort(5.0, -1.0), (10.0, PowerFlow::BackDriven));
-        assert!(e.validate("e").is_ok());
+        assert!(e.validate(DriveParam::Efficiency).is_ok());
         for bad in [0.0, -0.1, 1.1, f64::NAN] {
-            let err = Efficiency { forward: 0.9, backward: bad }.validate("efficiency");
-            assert!(matches!(err, Err(DriveError::Parameter { field: "efficiency", .. })), "{bad}");
+            let err = Efficiency { forward: 0.9, backward: bad }.validate(DriveParam::Efficiency);
+            assert!(matches!(err, Err(DriveError::Parameter { field: DriveParam::Efficiency, .. })), "{bad}");
         }
     }
 

@@ -86,7 +86,9 @@
 //!   [`ParallelAnkle::paper_from_preset`]) — a reading: the paper's
 //!   Fig. 9 with its axes is not in the text.
 
-use super::{ActuatorLoad, ActuatorState, AnkleSingularity, DriveError, Efficiency, JointState, LimitFlags};
+use super::{
+    ActuatorLoad, ActuatorState, AnkleSingularity, DriveError, DriveParam, Efficiency, JointState, LimitFlags,
+};
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
 /// Foot-side rod ends A1, A2 at q = 0 in the calf frame \[m\] (eq 10).
@@ -306,20 +308,19 @@ impl ParallelAnkle {
     /// force all > 0; stiffness ≥ 0; a travel with min < max; efficiencies
     /// in (0, 1]) and that the mechanism assembles at q = 0.
     pub fn new(params: AnkleParams) -> Result<ParallelAnkle, DriveError> {
-        let points = params.foot_points_m.iter().flatten().chain(params.slider_lines_m.iter().flatten());
-        for &value in points {
-            if !value.is_finite() {
-                return Err(DriveError::Parameter { field: "foot_points_m/slider_lines_m", value, expected: "finite" });
-            }
+        let foot = params.foot_points_m.iter().flatten().map(|&v| (DriveParam::FootPoints, v));
+        let lines = params.slider_lines_m.iter().flatten().map(|&v| (DriveParam::SliderLines, v));
+        if let Some((field, value)) = foot.chain(lines).find(|(_, v)| !v.is_finite()) {
+            return Err(DriveError::Parameter { field, value, expected: "finite" });
         }
-        super::positive(params.rod_length_m, "rod_length_m")?;
+        super::positive(params.rod_length_m, DriveParam::RodLength)?;
         for r in params.drum_radius_m {
-            super::positive(r, "drum_radius_m")?;
+            super::positive(r, DriveParam::DrumRadius)?;
         }
         let [lo, hi] = params.slider_travel_m;
         if !(lo.is_finite() && hi.is_finite() && lo < hi) {
             return Err(DriveError::Parameter {
-                field: "slider_travel_m",
+                field: DriveParam::SliderTravel,
                 value: hi,
                 expected: "finite with min < max",
             });
@@ -327,18 +328,18 @@ impl ParallelAnkle {
         let k = params.spring_stiffness_n_per_m;
         if !(k.is_finite() && k >= 0.0) {
             return Err(DriveError::Parameter {
-                field: "spring_stiffness_n_per_m",
+                field: DriveParam::SpringStiffness,
                 value: k,
                 expected: "finite and ≥ 0",
             });
         }
-        super::positive(params.spring_max_force_n, "spring_max_force_n")?;
-        params.efficiency.validate("efficiency")?;
+        super::positive(params.spring_max_force_n, DriveParam::SpringMaxForce)?;
+        params.efficiency.validate(DriveParam::Efficiency)?;
         let mut ankle = ParallelAnkle { params, sliders_at_zero: [0.0; 2] };
         ankle.sliders_at_zero = ankle
             .solve([0.0, 0.0], false)
             .map_err(|_| DriveError::Parameter {
-                field: "rod_length_m",
+                field: DriveParam::RodLength,
                 value: params.rod_length_m,
                 expected: "long enough for both rods to reach their sliders at q = 0",
             })?
@@ -491,7 +492,7 @@ impl ParallelAnkle {
         for n in samples {
             if !(2..=1000).contains(&n) {
                 return Err(DriveError::Parameter {
-                    field: "samples",
+                    field: DriveParam::Samples,
                     value: n as f64,
                     expected: "2 to 1000 per axis",
                 });
@@ -622,7 +623,7 @@ impl ParallelAnkle {
     /// directions, and the joint speeds with both at peak speed.
     pub fn capability(&self, q: [f64; 2], motor: AnkleMotorLimits) -> Result<AnkleCapability, DriveError> {
         for v in motor.torque_nm.iter().chain(&motor.speed_rad_s) {
-            super::positive(*v, "motor limits")?;
+            super::positive(*v, DriveParam::MotorLimits)?;
         }
         let j = self.solve_invertible(q)?.jacobian;
         let r = self.params.drum_radius_m;

@@ -9,7 +9,7 @@
 //! the horn), so the drive itself is lossless. The servo's torque, speed
 //! and travel ratings are the catalogue's job.
 
-use super::{ActuatorLoad, ActuatorState, DriveError, Efficiency, JointState, LimitFlags};
+use super::{ActuatorLoad, ActuatorState, DriveError, DriveParam, Efficiency, JointState, LimitFlags};
 
 /// A direct servo's parameters.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -30,7 +30,7 @@ impl ServoDrive {
     pub fn new(params: ServoParams) -> Result<ServoDrive, DriveError> {
         let value = params.mounting_offset_rad;
         if !value.is_finite() {
-            return Err(DriveError::Parameter { field: "mounting_offset_rad", value, expected: "finite" });
+            return Err(DriveError::Parameter { field: DriveParam::MountingOffset, value, expected: "finite" });
         }
         Ok(ServoDrive { params })
     }

@@ -22,6 +22,7 @@
 //! angle of the triangle at the shorter arm's end is then a right angle.
 
 use super::DriveError;
+use super::DriveParam;
 use std::f64::consts::PI;
 
 /// A lever arm below this fraction of a + b counts as a dead centre.
@@ -73,8 +74,8 @@ impl Triangle {
     pub fn new(
         fixed: [f64; 2],
         moving: [f64; 2],
-        fixed_field: &'static str,
-        moving_field: &'static str,
+        fixed_field: DriveParam,
+        moving_field: DriveParam,
     ) -> Result<Self, DriveError> {
         for (point, field) in [(fixed, fixed_field), (moving, moving_field)] {
             for value in point {
@@ -187,7 +188,7 @@ mod tests {
     /// cos θ = 1/2, q = π/3 − π/2 = −π/6.
     #[test]
     fn right_triangle_by_hand() {
-        let t = Triangle::new([2.0, 0.0], [0.0, 1.0], "p", "c").unwrap();
+        let t = Triangle::new([2.0, 0.0], [0.0, 1.0], DriveParam::ParentPoint, DriveParam::ChildPoint).unwrap();
         let pose = t.pose(0.0);
         let l = 5f64.sqrt();
         assert!((pose.length - l).abs() < 1e-15 && (pose.jacobian() - 2.0 / l).abs() < 1e-15);
@@ -208,14 +209,14 @@ mod tests {
     /// The mirror image (C below the line OP) works on the other branch.
     #[test]
     fn negative_branch_mirrors() {
-        let t = Triangle::new([2.0, 0.0], [0.0, -1.0], "p", "c").unwrap();
+        let t = Triangle::new([2.0, 0.0], [0.0, -1.0], DriveParam::ParentPoint, DriveParam::ChildPoint).unwrap();
         assert_eq!(t.branch_sign(), -1.0);
         let (q, h) = t.max_lever_arm();
         assert!((q - PI / 6.0).abs() < 1e-15 && (h - 1.0).abs() < 1e-15);
         assert!(t.working_jacobian(0.0, &t.pose(0.0)).unwrap() < 0.0);
         let q = t.position_for_length(2.0).unwrap();
         assert!((t.pose(q).length - 2.0).abs() < 1e-14 && q > 0.0, "ℓ falls with q here");
-        assert!(Triangle::new([2.0, 0.0], [-1.0, 0.0], "p", "c").is_err());
-        assert!(Triangle::new([0.0, 0.0], [-1.0, 1.0], "p", "c").is_err());
+        assert!(Triangle::new([2.0, 0.0], [-1.0, 0.0], DriveParam::ParentPoint, DriveParam::ChildPoint).is_err());
+        assert!(Triangle::new([0.0, 0.0], [-1.0, 1.0], DriveParam::ParentPoint, DriveParam::ChildPoint).is_err());
     }
 }

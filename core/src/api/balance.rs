@@ -12,7 +12,7 @@ use super::{Ctx, Warning};
 use crate::kinematics::{center_of_mass, forward_kinematics};
 use crate::model::{Data, Side};
 use crate::stability::friction::RUBBER_ON_DRY_CONCRETE;
-use crate::stability::incline::{InclineError, InclineInput, SlopeLimitKind, incline_check};
+use crate::stability::incline::{InclineError, InclineInput, InclineInputName, SlopeLimitKind, incline_check};
 use crate::stability::push::{
     DEFAULT_SETTLE_TIME, Push, PushController, PushError, PushOutcome, PushParam, PushPlan, PushTrace, largest_push,
     simulate_push_to,
@@ -169,27 +169,25 @@ pub fn static_check(req: StaticRequest, _ctx: &Ctx) -> Result<StaticResponse, Pr
         _ => return Err(Problem::invalid("/pose", "give a pose, or cog_m with support_polygon_m")),
     };
     super::limits::FRICTION.check("/mu", req.mu)?;
-    let check =
-        incline_check(&InclineInput { cog, support: &support, slope: req.slope_rad, friction: req.mu }).map_err(
-            |e| {
-                let at =
-                    match e {
-                        InclineError::NonFinite { field: "slope" } | InclineError::Slope { .. } => "/slope_rad",
-                        InclineError::NonFinite { field: "friction" } | InclineError::Friction { .. } => "/mu",
-                        InclineError::CogHeight { .. } | InclineError::NonFinite { field: "cog" } => {
-                            if req.pose.is_some() { "/pose" } else { "/cog_m" }
-                        }
-                        _ => {
-                            if req.pose.is_some() {
-                                "/pose/contact"
-                            } else {
-                                "/support_polygon_m"
-                            }
-                        }
-                    };
-                Problem::invalid(at, e.to_string())
-            },
-        )?;
+    let check = incline_check(&InclineInput { cog, support: &support, slope: req.slope_rad, friction: req.mu })
+        .map_err(|e| {
+            let on_pose = req.pose.is_some();
+            let at = match e {
+                InclineError::NonFinite { field: InclineInputName::Slope } | InclineError::Slope { .. } => "/slope_rad",
+                InclineError::NonFinite { field: InclineInputName::Friction } | InclineError::Friction { .. } => "/mu",
+                InclineError::CogHeight { .. } | InclineError::NonFinite { field: InclineInputName::Cog } => {
+                    if on_pose { "/pose" } else { "/cog_m" }
+                }
+                InclineError::NonFinite { field: InclineInputName::Support } | InclineError::DegenerateSupport => {
+                    if on_pose {
+                        "/pose/contact"
+                    } else {
+                        "/support_polygon_m"
+                    }
+                }
+            };
+            Problem::invalid(at, e.to_string())
+        })?;
     let hull = &check.hull;
     let (a, b) = (hull[check.nearest_edge], hull[(check.nearest_edge + 1) % hull.len()]);
     Ok(StaticResponse {

@@ -23,8 +23,8 @@ use crate::actuation::drive_sweep::{PeakLimits, SweepError, default_range, peak_
 use crate::actuation::group_sizing::actuator_fits;
 use crate::actuation::parallel_ankle::{AnkleMotorLimits, AnkleParams, AnkleReach};
 use crate::actuation::{
-    BallScrewKnee, Drive, DriveError, Efficiency, GearDrive, GearParams, LinearLink, LinearLinkParams, LinkGeometry,
-    ParallelAnkle, ServoDrive, ServoParams, SignedDrive,
+    BallScrewKnee, Drive, DriveError, DriveParam, Efficiency, GearDrive, GearParams, LinearLink, LinearLinkParams,
+    LinkGeometry, ParallelAnkle, ServoDrive, ServoParams, SignedDrive,
 };
 use serde::{Deserialize, Serialize};
 
@@ -243,14 +243,46 @@ enum LinkGeometrySpecTwin {
 
 json::deserialize_internally_tagged!(LinkGeometrySpec, "type", LinkGeometrySpecTwin);
 
+/// A drive's construction error at its field below `at` (`/drive`).
 fn drive_problem(at: &str, e: DriveError) -> Problem {
     match e {
-        DriveError::Parameter { field, .. } => {
-            let field = field.split('/').next().unwrap_or(field);
-            Problem::invalid(format!("{at}/{field}"), e.to_string())
-        }
+        DriveError::Parameter { field, .. } => match spec_field(field) {
+            Some(f) => Problem::invalid(format!("{at}/{f}"), e.to_string()),
+            None => Problem::invalid(at, e.to_string()),
+        },
         _ => Problem::invalid(at, e.to_string()),
     }
+}
+
+/// Where a drive parameter sits in [`DriveSpec`], relative to the drive;
+/// `None` for the inputs that are not part of a drive's description.
+fn spec_field(p: DriveParam) -> Option<&'static str> {
+    Some(match p {
+        DriveParam::Ratio => "ratio",
+        DriveParam::Efficiency => "efficiency",
+        DriveParam::MountingOffset => "mounting_offset_rad",
+        DriveParam::ScrewPitch => "screw_pitch_m",
+        DriveParam::SpringStiffness => "spring_stiffness_n_per_m",
+        DriveParam::SpringMaxForce => "spring_max_force_n",
+        DriveParam::ScrewLengthRange => "screw_length_range_m",
+        DriveParam::ThighPoint => "thigh_point_m",
+        DriveParam::CalfPoint => "calf_point_m",
+        DriveParam::Stroke => "stroke_m",
+        DriveParam::ExtensionAtZero => "geometry/extension_at_zero_m",
+        DriveParam::ParentPoint => "geometry/parent_point_m",
+        DriveParam::ChildPoint => "geometry/child_point_m",
+        DriveParam::RetractedLength => "geometry/retracted_length_m",
+        DriveParam::FootPoints => "foot_points_m",
+        DriveParam::SliderLines => "slider_lines_m",
+        DriveParam::RodLength => "rod_length_m",
+        DriveParam::DrumRadius => "drum_radius_m",
+        DriveParam::SliderTravel => "slider_travel_m",
+        DriveParam::MotorTorque
+        | DriveParam::MotorSpeed
+        | DriveParam::MotorLimits
+        | DriveParam::Samples
+        | DriveParam::ActuatorInertia => return None,
+    })
 }
 
 impl DriveSpec {
@@ -351,14 +383,7 @@ impl DriveSpec {
                     stroke_m: stroke_m.unwrap_or(d.stroke_m),
                     efficiency: EfficiencySpec::or(*efficiency, d.efficiency),
                 };
-                Drive::LinearLink(LinearLink::new(params).map_err(|e| match e {
-                    DriveError::Parameter { field: "stroke_m" | "efficiency", .. } => err(e),
-                    DriveError::Parameter { field, .. } => {
-                        let field = field.split('/').next().unwrap_or(field);
-                        Problem::invalid(format!("{at}/geometry/{field}"), e.to_string())
-                    }
-                    _ => err(e),
-                })?)
+                Drive::LinearLink(LinearLink::new(params).map_err(err)?)
             }
         };
         Ok(SignedDrive { drive, signs })

@@ -149,10 +149,10 @@ pub struct InclineCheck {
 /// What is wrong with an input.
 #[derive(Debug, Clone, PartialEq)]
 pub enum InclineError {
-    /// A number is NaN or infinite (`"cog"`, `"support"`, `"slope"`, `"friction"`).
+    /// A number is NaN or infinite.
     NonFinite {
         /// The input.
-        field: &'static str,
+        field: InclineInputName,
     },
     /// The CoG is not above the slope (its z must be > 0) \[m\].
     CogHeight {
@@ -173,10 +173,35 @@ pub enum InclineError {
     DegenerateSupport,
 }
 
+/// The inputs of [`incline_check`], for the error that names one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InclineInputName {
+    /// The CoG.
+    Cog,
+    /// The support points.
+    Support,
+    /// The slope angle.
+    Slope,
+    /// The friction coefficient.
+    Friction,
+}
+
+impl InclineInputName {
+    /// Its name in messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            InclineInputName::Cog => "cog",
+            InclineInputName::Support => "support",
+            InclineInputName::Slope => "slope",
+            InclineInputName::Friction => "friction",
+        }
+    }
+}
+
 impl fmt::Display for InclineError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::NonFinite { field } => write!(f, "{field} is not finite"),
+            Self::NonFinite { field } => write!(f, "{} is not finite", field.name()),
             Self::CogHeight { value } => write!(f, "the CoG must be above the slope (z > 0), got z = {value} m"),
             Self::Slope { value } => write!(f, "the slope angle must be within (−π/2, π/2), got {value} rad"),
             Self::Friction { value } => write!(f, "the friction coefficient must be > 0, got {value}"),
@@ -191,16 +216,16 @@ impl std::error::Error for InclineError {}
 pub fn incline_check(input: &InclineInput) -> Result<InclineCheck, InclineError> {
     let InclineInput { cog, support, slope: phi, friction: mu } = *input;
     if !cog.coords.iter().all(|x| x.is_finite()) {
-        return Err(InclineError::NonFinite { field: "cog" });
+        return Err(InclineError::NonFinite { field: InclineInputName::Cog });
     }
     if !support.iter().all(|p| p.x.is_finite() && p.y.is_finite()) {
-        return Err(InclineError::NonFinite { field: "support" });
+        return Err(InclineError::NonFinite { field: InclineInputName::Support });
     }
     if !phi.is_finite() {
-        return Err(InclineError::NonFinite { field: "slope" });
+        return Err(InclineError::NonFinite { field: InclineInputName::Slope });
     }
     if !mu.is_finite() {
-        return Err(InclineError::NonFinite { field: "friction" });
+        return Err(InclineError::NonFinite { field: InclineInputName::Friction });
     }
     let h = cog.z;
     if h <= 0.0 {
@@ -432,7 +457,10 @@ mod tests {
         assert_eq!(err(input([0.0, 0.0, 0.0], 0.0, 0.8)), InclineError::CogHeight { value: 0.0 });
         assert_eq!(err(input([0.0, 0.0, 0.1], 1.6, 0.8)), InclineError::Slope { value: 1.6 });
         assert_eq!(err(input([0.0, 0.0, 0.1], 0.0, 0.0)), InclineError::Friction { value: 0.0 });
-        assert_eq!(err(input([f64::NAN, 0.0, 0.1], 0.0, 0.8)), InclineError::NonFinite { field: "cog" });
+        assert_eq!(
+            err(input([f64::NAN, 0.0, 0.1], 0.0, 0.8)),
+            InclineError::NonFinite { field: InclineInputName::Cog }
+        );
         let line = [p(0.0, 0.0), p(0.1, 0.0), p(0.2, 0.0)];
         let degenerate = InclineInput { cog: Point3::new(0.0, 0.0, 0.1), support: &line, slope: 0.0, friction: 0.8 };
         assert_eq!(incline_check(&degenerate).unwrap_err(), InclineError::DegenerateSupport);
