@@ -243,6 +243,36 @@ enum LinkGeometrySpecTwin {
 
 json::deserialize_internally_tagged!(LinkGeometrySpec, "type", LinkGeometrySpecTwin);
 
+/// A drive's type, as its `type` tag names it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum DriveType {
+    /// `direct`.
+    Direct,
+    /// `gear`.
+    Gear,
+    /// `ball_screw_knee`.
+    BallScrewKnee,
+    /// `parallel_ankle`.
+    ParallelAnkle,
+    /// `linear_link`.
+    LinearLink,
+}
+
+impl DriveType {
+    /// The tag (`"ball_screw_knee"`), for messages.
+    pub fn name(self) -> &'static str {
+        match self {
+            DriveType::Direct => "direct",
+            DriveType::Gear => "gear",
+            DriveType::BallScrewKnee => "ball_screw_knee",
+            DriveType::ParallelAnkle => "parallel_ankle",
+            DriveType::LinearLink => "linear_link",
+        }
+    }
+}
+
 /// A drive's construction error at its field below `at` (`/drive`).
 fn drive_problem(at: &str, e: DriveError) -> Problem {
     match e {
@@ -287,13 +317,13 @@ fn spec_field(p: DriveParam) -> Option<&'static str> {
 
 impl DriveSpec {
     /// The wire name of the drive type.
-    pub fn type_name(&self) -> &'static str {
+    pub fn type_name(&self) -> DriveType {
         match self {
-            DriveSpec::Direct { .. } => "direct",
-            DriveSpec::Gear { .. } => "gear",
-            DriveSpec::BallScrewKnee { .. } => "ball_screw_knee",
-            DriveSpec::ParallelAnkle { .. } => "parallel_ankle",
-            DriveSpec::LinearLink { .. } => "linear_link",
+            DriveSpec::Direct { .. } => DriveType::Direct,
+            DriveSpec::Gear { .. } => DriveType::Gear,
+            DriveSpec::BallScrewKnee { .. } => DriveType::BallScrewKnee,
+            DriveSpec::ParallelAnkle { .. } => DriveType::ParallelAnkle,
+            DriveSpec::LinearLink { .. } => DriveType::LinearLink,
         }
     }
 
@@ -593,7 +623,7 @@ pub struct AnklePoseOut {
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct DriveEvaluateResponse {
     /// The drive type.
-    pub drive: String,
+    pub drive: DriveType,
     /// One-joint drives: the curves.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub curve: Option<DriveCurve>,
@@ -643,12 +673,8 @@ pub fn evaluate_drive(req: DriveEvaluateRequest, ctx: &Ctx) -> Result<DriveEvalu
         (None, None) => None,
     };
     let limits_out = limits.map(|l| ActuatorLimitsIn { effort: l.effort, speed: l.speed.unwrap_or(0.0) });
-    let mut out = DriveEvaluateResponse {
-        drive: req.drive.type_name().into(),
-        curve: None,
-        grid: None,
-        actuator_limits: limits_out,
-    };
+    let mut out =
+        DriveEvaluateResponse { drive: req.drive.type_name(), curve: None, grid: None, actuator_limits: limits_out };
     if let Drive::ParallelAnkle(ankle) = &resolved.drive {
         let n = req.samples.unwrap_or(41);
         if !(2..=MAX_GRID_SAMPLES).contains(&n) {

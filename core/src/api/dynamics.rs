@@ -8,12 +8,13 @@ use super::cancel::{Cancel, cancelled};
 use super::gait::GaitPlanRequest;
 use super::motion::{JointTrajectoryIn, ResolvedMotion, resolve_motion};
 use super::problem::{Problem, ProblemKind};
+use super::units::Unit;
 use super::validate::Bound;
 use crate::dynamics::contact::{ContactParams, FootWrench};
 use crate::dynamics::inverse::{
     InverseDynamicsError, InverseDynamicsInput, InverseDynamicsTrajectory, Unrealisable, inverse_dynamics_trajectory,
 };
-use crate::model::{JointKind, Model};
+use crate::model::Model;
 use crate::stability::multibody_zmp::MotionError;
 use serde::{Deserialize, Serialize};
 
@@ -140,7 +141,7 @@ pub struct InverseDynamicsResponse {
     /// The joints: the columns of `effort`.
     pub joints: Vec<String>,
     /// Unit per joint: `N·m` (revolute) or `N` (prismatic).
-    pub effort_units: Vec<String>,
+    pub effort_units: Vec<Unit>,
     /// Joint efforts per sample: the torque (force) the drive applies along +q.
     pub effort: Vec<Vec<f64>>,
     /// Per sample, the left foot's wrench (`null` off the ground).
@@ -236,11 +237,7 @@ pub fn inverse_dynamics(req: InverseDynamicsRequest, ctx: &Ctx) -> Result<Invers
         samples: m.samples(),
         dt_s: m.dt,
         joints: model.joints().iter().map(|j| j.name.clone()).collect(),
-        effort_units: model
-            .joints()
-            .iter()
-            .map(|j| if j.kind == JointKind::Prismatic { "N" } else { "N·m" }.to_string())
-            .collect(),
+        effort_units: model.joints().iter().map(|j| Unit::effort(j.kind)).collect(),
         effort: d.tau.chunks(nq.max(1)).map(<[f64]>::to_vec).collect(),
         left_foot: d.feet.iter().map(|f| f[0].as_ref().map(foot_out)).collect(),
         right_foot: d.feet.iter().map(|f| f[1].as_ref().map(foot_out)).collect(),

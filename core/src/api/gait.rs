@@ -9,6 +9,7 @@ use super::limits::{MAX_ZMP_QP_SAMPLES, check_com_ik_work, check_output, output_
 use super::memory::{self, Work};
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
+use super::units::Unit;
 use super::validate::Bound;
 use super::{Ctx, Warning};
 use crate::gait::extended_capture_point::EcpParams;
@@ -19,8 +20,8 @@ use crate::gait::solve::{GaitError, GaitSettings, Generator, SolvedGait, SolverK
 use crate::gait::timeline::{MAX_SAMPLES, Support, TimelineError};
 use crate::gait::zmp_qp::{ZmpQpError, ZmpQpParam, ZmpQpParams};
 use crate::kinematics::com_ik::{CcgdConfig, NewtonConfig};
+use crate::model::Model;
 use crate::model::Side;
-use crate::model::{JointKind, Model};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
@@ -617,7 +618,7 @@ pub struct JointsOut {
     /// Joint names, in model order (the columns of `q`, `qd`, `qdd`).
     pub names: Vec<String>,
     /// Unit of each joint's position: `rad` (revolute) or `m` (prismatic).
-    pub units: Vec<String>,
+    pub units: Vec<Unit>,
     /// Positions per sample (rad | m).
     pub q: Vec<Vec<f64>>,
     /// Velocities per sample (rad/s | m/s): central differences of `q`, second order in dt.
@@ -1037,11 +1038,7 @@ fn joints_out(model: &crate::model::Model, method: ComIkMethodIn, t: JointTrajec
     JointsOut {
         method,
         names: model.joints().iter().map(|j| j.name.clone()).collect(),
-        units: model
-            .joints()
-            .iter()
-            .map(|j| if j.kind == JointKind::Revolute { "rad" } else { "m" }.to_string())
-            .collect(),
+        units: model.joints().iter().map(|j| Unit::position(j.kind)).collect(),
         q: rows(&t.q),
         qd: rows(&t.qd),
         qdd: rows(&t.qdd),
@@ -1219,7 +1216,7 @@ pub fn gait_plan_csv(req: GaitPlanRequest, ctx: &Ctx) -> Result<String, Problem>
     if let Some(j) = &r.joints {
         use std::fmt::Write;
         for (name, unit) in j.names.iter().zip(&j.units) {
-            let rate = if unit == "rad" { "radps" } else { "mps" };
+            let (unit, rate) = if *unit == Unit::Radian { ("rad", "radps") } else { ("m", "mps") };
             let _ = write!(out, ",q_{name}_{unit},qd_{name}_{rate},qdd_{name}_{rate}2");
         }
     }

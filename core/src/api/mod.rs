@@ -52,6 +52,7 @@ pub mod problem;
 pub mod robots;
 pub mod sizing;
 pub mod stability;
+pub mod units;
 pub mod urdf;
 mod validate;
 

@@ -13,7 +13,7 @@
 //! order.
 
 use super::catalog::catalog;
-use super::drives::{ActuatorRef, DriveSpec};
+use super::drives::{ActuatorRef, DriveSpec, DriveType};
 use super::dynamics::{ContactIn, UnrealisableOut, gravity, solve_dynamics, unrealisable_reason};
 use super::gait::GaitPlanRequest;
 use super::limits::SAFETY_FACTOR;
@@ -21,9 +21,11 @@ use super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
 use super::memory::Work;
 use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
+use super::units::Unit;
 use super::validate::{Bound, finite};
 use super::{Ctx, Warning};
 use crate::actuation::EffortKind;
+use crate::actuation::catalog::ActuatorKind;
 use crate::actuation::group_sizing::{
     GroupError, GroupSpec, GroupsSized, JointLoads, SizeGroupsError, Walk, actuator_fits, energy_totals, group_columns,
     size_groups,
@@ -237,7 +239,7 @@ pub struct CheckOut {
     /// The actuator's speed at the worst sample (rad/s | m/s), for per-sample checks.
     pub worst_speed: Option<f64>,
     /// Unit of demand and available.
-    pub unit: String,
+    pub unit: Unit,
     /// Why, in a sentence.
     pub reason: String,
 }
@@ -282,14 +284,37 @@ pub struct ActuatorUsed {
     pub name: String,
     /// Its mass (kg), where known.
     pub mass_kg: Option<f64>,
-    /// `rotary_servo`, `joint_drive` or `linear_actuator`.
-    pub kind: String,
+    /// What kind of actuator.
+    pub kind: ActuatorKindOut,
     /// The supply voltage of the rating used (V), where the rating names one.
     pub rating_supply_v: Option<f64>,
     /// The torque–speed (force–speed) envelope's corners (speed, effort), for plots.
     pub envelope: Vec<[f64; 2]>,
     /// Its continuous rating (N·m), where published.
     pub continuous_effort: Option<f64>,
+}
+
+/// What kind of actuator was sized.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum ActuatorKindOut {
+    /// A hobby servo rated at its output shaft.
+    RotaryServo,
+    /// A linear actuator rated at its rod.
+    LinearActuator,
+    /// A robot joint's whole drive rated at the joint.
+    JointDrive,
+}
+
+impl From<ActuatorKind> for ActuatorKindOut {
+    fn from(k: ActuatorKind) -> ActuatorKindOut {
+        match k {
+            ActuatorKind::RotaryServo => ActuatorKindOut::RotaryServo,
+            ActuatorKind::LinearActuator => ActuatorKindOut::LinearActuator,
+            ActuatorKind::JointDrive => ActuatorKindOut::JointDrive,
+        }
+    }
 }
 
 /// A recommended catalogue actuator.
@@ -313,9 +338,9 @@ pub struct JointSizingOut {
     /// The joints.
     pub joints: Vec<String>,
     /// The drive type.
-    pub drive: String,
+    pub drive: DriveType,
     /// Unit of the actuator's effort (`N·m` or `N`) and speed (`rad/s` or `m/s`).
-    pub actuator_units: [String; 2],
+    pub actuator_units: [Unit; 2],
     /// The actuator, if one was given.
     pub actuator: Option<ActuatorUsed>,
     /// One report per actuator of the drive (two for the ankle), if one was given.
@@ -378,7 +403,7 @@ pub struct SizingResponse {
     pub warnings: Vec<Warning>,
 }
 
-fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: (&str, &str)) -> ActuatorReportOut {
+fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: [Unit; 2]) -> ActuatorReportOut {
     ActuatorReportOut {
         checks: r
             .checks
@@ -392,9 +417,9 @@ fn report_out(r: &SizingReport, speed: &[f64], dt: f64, units: (&str, &str)) -> 
                 worst_t_s: c.worst_sample.map(|k| k as f64 * dt),
                 worst_speed: c.worst_sample.and_then(|k| speed.get(k)).map(|w| w.abs()),
                 unit: match c.kind {
-                    CheckKind::Speed => units.1.into(),
-                    CheckKind::DutyCycle => "fraction".into(),
-                    CheckKind::Peak | CheckKind::Rms | CheckKind::TorqueSpeed | CheckKind::Holding => units.0.into(),
+                    CheckKind::Speed => units[1],
+                    CheckKind::DutyCycle => Unit::Fraction,
+                    CheckKind::Peak | CheckKind::Rms | CheckKind::TorqueSpeed | CheckKind::Holding => units[0],
                 },
                 reason: c.reason.clone(),
             })
@@ -426,7 +451,7 @@ fn group_problem(e: GroupError, at: &str, spec: &DriveSpec, names: &[String], jo
     match e {
         GroupError::JointCount { need, given } => Problem::invalid(
             format!("{at}/joints"),
-            format!("a {} drive moves {need} joint(s); {given} given", spec.type_name()),
+            format!("a {} drive moves {need} joint(s); {given} given", spec.type_name().name()),
         ),
         GroupError::UnknownJoint { index } => Problem::invalid(
             format!("{at}/joints/{index}"),
@@ -452,7 +477,7 @@ pub(crate) struct SizingReply<'a> {
     /// The joint names: the loads' columns.
     pub names: &'a [String],
     /// Per group, its drive's wire name.
-    pub drive_names: &'a [&'static str],
+    pub drive_types: &'a [DriveType],
     /// The groups.
     pub groups: &'a [GroupSpec],
     /// The loads they were sized on.
@@ -480,7 +505,8 @@ pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
     let mut joints = Vec::with_capacity(r.groups.len());
     for (i, (g, res)) in r.groups.iter().zip(r.sized.groups).enumerate() {
         let linear = g.drive.drive.actuator_effort() == EffortKind::Force;
-        let units = if linear { ("N", "m/s") } else { ("N·m", "rad/s") };
+        let kind = if linear { JointKind::Prismatic } else { JointKind::Revolute };
+        let units = [Unit::effort(kind), Unit::speed(kind)];
         let (reports, verdict) = match &res.sizing {
             Some(s) => (
                 s.reports.iter().zip(&res.mapped.speed).map(|(x, w)| report_out(x, w, dt, units)).collect(),
@@ -492,15 +518,15 @@ pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
             id: a.id().into(),
             name: a.name().into(),
             mass_kg: a.mass_kg(),
-            kind: a.kind().name().into(),
+            kind: a.kind().into(),
             rating_supply_v: a.rating_for(supply_v).and_then(|x| x.supply_v),
             envelope: envelope_points(a, supply_v),
             continuous_effort: a.rotary().and_then(|x| x.continuous_torque_nm),
         });
         joints.push(JointSizingOut {
             joints: g.columns.iter().map(|&j| r.names[j].clone()).collect(),
-            drive: r.drive_names[i].into(),
-            actuator_units: [units.0.into(), units.1.into()],
+            drive: r.drive_types[i],
+            actuator_units: units,
             actuator,
             reports,
             verdict,
@@ -627,7 +653,7 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
     // Resolve every group before the dynamics: bad input fails fast.
     let mut seen = vec![false; names.len()];
     let mut specs = Vec::with_capacity(groups.len());
-    let mut drive_names = Vec::with_capacity(groups.len());
+    let mut drive_types = Vec::with_capacity(groups.len());
     for (i, gin) in groups.iter().enumerate() {
         let at = format!("/joints/{i}");
         let spec = gin.drive.clone().unwrap_or(DriveSpec::Direct { mounting_offset_rad: 0.0 });
@@ -642,7 +668,7 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
             }
             None => None,
         };
-        drive_names.push(spec.type_name());
+        drive_types.push(spec.type_name());
         specs.push(GroupSpec { drive, columns, actuator });
     }
 
@@ -678,7 +704,7 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
     })?;
     Ok(sizing_response(SizingReply {
         names: &loads.names,
-        drive_names: &drive_names,
+        drive_types: &drive_types,
         groups: &specs,
         loads: &view,
         sized,

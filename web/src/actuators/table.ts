@@ -336,7 +336,7 @@ export function tableCsv(sized: Sized): string {
   for (const group of sized.response.joints) {
     const reports: (ActuatorReportOut | undefined)[] = group.reports.length === 0 ? [undefined] : group.reports;
     reports.forEach((report, r) => {
-      const checks = CHECKS.flatMap((name) => {
+      const checks = CHECKS.flatMap((name): (string | number | null | undefined)[] => {
         const c = report?.checks.find((x) => x.check === name);
         return c === undefined ? ["", "", "", "", "", ""] : [c.verdict, c.demand, c.available, c.margin, c.worst_t_s, c.unit];
       });

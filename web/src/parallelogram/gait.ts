@@ -427,13 +427,13 @@ export class GaitSection {
     const deg = 180 / Math.PI;
     const q = r.coordinates;
     set("pg-angles", [
-      { label: "α", color: COLOR.left, values: col(q.alpha, deg) },
-      { label: "β", color: COLOR.right, values: col(q.beta, deg) },
+      { label: "α", color: COLOR.left, values: col(q.alpha_rad, deg) },
+      { label: "β", color: COLOR.right, values: col(q.beta_rad, deg) },
     ], "angle [°]", 2);
     const [sMin = 0, sMax = 0.1] = this.preset?.model.stroke_range_m ?? [];
     set("pg-strokes", [
-      { label: "v_L", color: COLOR.left, values: col(q.v_l, 1000) },
-      { label: "v_P", color: COLOR.right, values: col(q.v_p, 1000) },
+      { label: "v_L", color: COLOR.left, values: col(q.v_l_m, 1000) },
+      { label: "v_P", color: COLOR.right, values: col(q.v_p_m, 1000) },
     ], "extension [mm]", 2, { hLines: [{ value: sMin * 1000, color: "#9ca3af" }, { value: sMax * 1000, color: "#9ca3af" }] });
     set(
       "pg-cog",
@@ -528,7 +528,7 @@ export class GaitSection {
       html("span", { className: "muted", text: ` · step ${r.step[k] ?? "—"} · ${contact === "double" ? "both feet down" : `on the ${contact} foot`} · t = ${fixed(r.t_s[k] ?? 0, 2)} s` }),
     );
     const q = r.coordinates;
-    byId("pg-frame-values").textContent = `α ${fixed(radToDeg(q.alpha[k] ?? 0), 2)}° · β ${fixed(radToDeg(q.beta[k] ?? 0), 2)}° · v_L ${mm(q.v_l[k] ?? 0, 2)} mm · v_P ${mm(q.v_p[k] ?? 0, 2)} mm · margin ${mm(r.margin_m[k] ?? 0, 2)} mm`;
+    byId("pg-frame-values").textContent = `α ${fixed(radToDeg(q.alpha_rad[k] ?? 0), 2)}° · β ${fixed(radToDeg(q.beta_rad[k] ?? 0), 2)}° · v_L ${mm(q.v_l_m[k] ?? 0, 2)} mm · v_P ${mm(q.v_p_m[k] ?? 0, 2)} mm · margin ${mm(r.margin_m[k] ?? 0, 2)} mm`;
   }
 }
 
@@ -588,18 +588,18 @@ export function gaitCsv(r: ParallelogramGaitResponse): string {
       r.step[k],
       r.phase[k],
       r.contact[k],
-      q.alpha[k],
-      q.beta[k],
-      q.v_l[k],
-      q.v_p[k],
-      v.alpha[k],
-      v.beta[k],
-      v.v_l[k],
-      v.v_p[k],
-      a.alpha[k],
-      a.beta[k],
-      a.v_l[k],
-      a.v_p[k],
+      q.alpha_rad[k],
+      q.beta_rad[k],
+      q.v_l_m[k],
+      q.v_p_m[k],
+      v.alpha_radps[k],
+      v.beta_radps[k],
+      v.v_l_mps[k],
+      v.v_p_mps[k],
+      a.alpha_radps2[k],
+      a.beta_radps2[k],
+      a.v_l_mps2[k],
+      a.v_p_mps2[k],
       ...pt(r.left_foot_m),
       ...pt(r.right_foot_m),
       ...pt(r.base_m),

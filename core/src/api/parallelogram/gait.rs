@@ -2,11 +2,13 @@
 //! loads, sized against the ankle servos and the linear actuators.
 
 use super::super::drives::ActuatorRef;
+use super::super::drives::DriveType;
 use super::super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
 use super::super::memory::Work;
 use super::super::model::SideName;
 use super::super::problem::Problem;
 use super::super::sizing::SizingResponse;
+use super::super::units::Unit;
 use super::super::{Ctx, Warning};
 use super::common::{MethodName, ParallelogramModelIn, PointNames, point_names, positive_mu, problem, resolve_model};
 use super::sizing::{SeriesColumn, actuator_for, direct_drive, prismatic_link, settings, size_series};
@@ -112,30 +114,77 @@ pub struct EffortSeries {
     pub v_p_n: Vec<f64>,
 }
 
-/// Four coordinate series (rad | m, or their rates).
+/// The four coordinates along the gait.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct CoordinateSeries {
-    /// α (rad, rad/s, rad/s²).
-    pub alpha: Vec<f64>,
-    /// β.
-    pub beta: Vec<f64>,
-    /// v_L (m, m/s, m/s²).
-    pub v_l: Vec<f64>,
-    /// v_P.
-    pub v_p: Vec<f64>,
+    /// α, the left ankle servo (rad).
+    pub alpha_rad: Vec<f64>,
+    /// β, the right ankle servo (rad).
+    pub beta_rad: Vec<f64>,
+    /// v_L, the left linear actuator (m).
+    pub v_l_m: Vec<f64>,
+    /// v_P, the right linear actuator (m).
+    pub v_p_m: Vec<f64>,
+}
+
+/// The coordinates' rates, central differences.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct RateSeries {
+    /// dα/dt (rad/s).
+    pub alpha_radps: Vec<f64>,
+    /// dβ/dt (rad/s).
+    pub beta_radps: Vec<f64>,
+    /// dv_L/dt (m/s).
+    pub v_l_mps: Vec<f64>,
+    /// dv_P/dt (m/s).
+    pub v_p_mps: Vec<f64>,
+}
+
+/// The coordinates' accelerations.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub struct AccelerationSeries {
+    /// d²α/dt² (rad/s²).
+    pub alpha_radps2: Vec<f64>,
+    /// d²β/dt² (rad/s²).
+    pub beta_radps2: Vec<f64>,
+    /// d²v_L/dt² (m/s²).
+    pub v_l_mps2: Vec<f64>,
+    /// d²v_P/dt² (m/s²).
+    pub v_p_mps2: Vec<f64>,
+}
+
+/// α, β, v_L, v_P of each sample, as four columns.
+fn columns(qs: impl Iterator<Item = Coordinates>) -> [Vec<f64>; 4] {
+    let mut c: [Vec<f64>; 4] = Default::default();
+    for q in qs {
+        for (col, v) in c.iter_mut().zip([q.alpha, q.beta, q.v_l, q.v_p]) {
+            col.push(v);
+        }
+    }
+    c
 }
 
 impl CoordinateSeries {
     fn of(qs: impl Iterator<Item = Coordinates>) -> CoordinateSeries {
-        let mut s = CoordinateSeries { alpha: vec![], beta: vec![], v_l: vec![], v_p: vec![] };
-        for q in qs {
-            s.alpha.push(q.alpha);
-            s.beta.push(q.beta);
-            s.v_l.push(q.v_l);
-            s.v_p.push(q.v_p);
-        }
-        s
+        let [alpha_rad, beta_rad, v_l_m, v_p_m] = columns(qs);
+        CoordinateSeries { alpha_rad, beta_rad, v_l_m, v_p_m }
+    }
+}
+
+impl RateSeries {
+    fn of(qs: impl Iterator<Item = Coordinates>) -> RateSeries {
+        let [alpha_radps, beta_radps, v_l_mps, v_p_mps] = columns(qs);
+        RateSeries { alpha_radps, beta_radps, v_l_mps, v_p_mps }
+    }
+}
+
+impl AccelerationSeries {
+    fn of(qs: impl Iterator<Item = Coordinates>) -> AccelerationSeries {
+        let [alpha_radps2, beta_radps2, v_l_mps2, v_p_mps2] = columns(qs);
+        AccelerationSeries { alpha_radps2, beta_radps2, v_l_mps2, v_p_mps2 }
     }
 }
 
@@ -152,12 +201,43 @@ impl EffortSeries {
     }
 }
 
+/// One of the biped's four actuators.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+pub enum ParallelogramActuator {
+    /// α, the left ankle servo.
+    #[serde(rename = "alpha")]
+    Alpha,
+    /// β, the right ankle servo.
+    #[serde(rename = "beta")]
+    Beta,
+    /// v_L, the left linear actuator.
+    #[serde(rename = "v_l")]
+    VL,
+    /// v_P, the right linear actuator.
+    #[serde(rename = "v_p")]
+    VP,
+}
+
+/// Which feet are on the ground.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum ContactOut {
+    /// Both.
+    Double,
+    /// The left only.
+    Left,
+    /// The right only.
+    Right,
+}
+
 /// One actuator's peak load along the gait.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct PeakLoad {
-    /// `alpha`, `beta`, `v_l` or `v_p`.
-    pub actuator: String,
+    /// Which actuator.
+    pub actuator: ParallelogramActuator,
     /// Largest |effort| with the motion's inertia (N·m | N).
     pub quasi_static: f64,
     /// Its time (s).
@@ -165,7 +245,7 @@ pub struct PeakLoad {
     /// Largest |effort| holding each pose at rest (N·m | N).
     pub at_rest: f64,
     /// `N·m` or `N`.
-    pub unit: String,
+    pub unit: Unit,
 }
 
 /// A static gait with its loads and sizing.
@@ -178,14 +258,14 @@ pub struct ParallelogramGaitResponse {
     pub step: Vec<usize>,
     /// The phase of Fig. 10, 1–6.
     pub phase: Vec<u8>,
-    /// Feet on the ground: `double`, `left` or `right`.
-    pub contact: Vec<String>,
-    /// α, β, v_L, v_P (rad | m).
+    /// Feet on the ground.
+    pub contact: Vec<ContactOut>,
+    /// α, β, v_L, v_P.
     pub coordinates: CoordinateSeries,
-    /// Their rates (rad/s | m/s), central differences.
-    pub rates: CoordinateSeries,
-    /// Their accelerations (rad/s² | m/s²).
-    pub accelerations: CoordinateSeries,
+    /// Their rates, central differences.
+    pub rates: RateSeries,
+    /// Their accelerations.
+    pub accelerations: AccelerationSeries,
     /// The left sole centre `[x, z]` in the ground frame (m).
     pub left_foot_m: Vec<[f64; 2]>,
     /// The right sole centre (m).
@@ -319,24 +399,24 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<Pa
     let quasi = EffortSeries::of(s.iter().map(|x| x.loads.quasi_static));
     let stat = EffortSeries::of(s.iter().map(|x| x.loads.at_rest));
     let coordinates = CoordinateSeries::of(s.iter().map(|x| x.configuration.coordinates));
-    let rates = CoordinateSeries::of(s.iter().map(|x| x.rates));
+    let rates = RateSeries::of(s.iter().map(|x| x.rates));
     let t: Vec<f64> = s.iter().map(|x| x.t).collect();
-    let peak = |name: &str, q: &[f64], st: &[f64], unit: &str| {
+    let peak = |name: ParallelogramActuator, q: &[f64], st: &[f64], unit: Unit| {
         let (k, v) =
             q.iter().enumerate().fold((0, 0.0f64), |acc, (k, v)| if v.abs() > acc.1 { (k, v.abs()) } else { acc });
         PeakLoad {
-            actuator: name.into(),
+            actuator: name,
             quasi_static: v,
             quasi_static_t_s: t.get(k).copied().unwrap_or(0.0),
             at_rest: st.iter().fold(0.0f64, |a, v| a.max(v.abs())),
-            unit: unit.into(),
+            unit,
         }
     };
     let peak_loads = vec![
-        peak("alpha", &quasi.alpha_nm, &stat.alpha_nm, "N·m"),
-        peak("beta", &quasi.beta_nm, &stat.beta_nm, "N·m"),
-        peak("v_l", &quasi.v_l_n, &stat.v_l_n, "N"),
-        peak("v_p", &quasi.v_p_n, &stat.v_p_n, "N"),
+        peak(ParallelogramActuator::Alpha, &quasi.alpha_nm, &stat.alpha_nm, Unit::NewtonMetre),
+        peak(ParallelogramActuator::Beta, &quasi.beta_nm, &stat.beta_nm, Unit::NewtonMetre),
+        peak(ParallelogramActuator::VL, &quasi.v_l_n, &stat.v_l_n, Unit::Newton),
+        peak(ParallelogramActuator::VP, &quasi.v_p_n, &stat.v_p_n, Unit::Newton),
     ];
     let acts = req.actuators.clone().unwrap_or_default();
     let settings = settings(acts.safety_factor, acts.supply_v, "/actuators")?;
@@ -354,16 +434,32 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<Pa
         position,
         actuator: actuator.clone(),
         drive: drive.clone(),
-        drive_name: if matches!(drive, Drive::LinearLink(_)) { "linear_link" } else { "direct" },
+        drive_type: if matches!(drive, Drive::LinearLink(_)) { DriveType::LinearLink } else { DriveType::Direct },
         at,
     };
     let sizing = size_series(
         params.dt,
         vec![
-            column("alpha", &quasi.alpha_nm, &rates.alpha, &coordinates.alpha, &ankle, &direct, "/actuators/ankle"),
-            column("beta", &quasi.beta_nm, &rates.beta, &coordinates.beta, &ankle, &direct, "/actuators/ankle"),
-            column("v_l", &quasi.v_l_n, &rates.v_l, &coordinates.v_l, &linear, &link, "/actuators/linear"),
-            column("v_p", &quasi.v_p_n, &rates.v_p, &coordinates.v_p, &linear, &link, "/actuators/linear"),
+            column(
+                "alpha",
+                &quasi.alpha_nm,
+                &rates.alpha_radps,
+                &coordinates.alpha_rad,
+                &ankle,
+                &direct,
+                "/actuators/ankle",
+            ),
+            column(
+                "beta",
+                &quasi.beta_nm,
+                &rates.beta_radps,
+                &coordinates.beta_rad,
+                &ankle,
+                &direct,
+                "/actuators/ankle",
+            ),
+            column("v_l", &quasi.v_l_n, &rates.v_l_mps, &coordinates.v_l_m, &linear, &link, "/actuators/linear"),
+            column("v_p", &quasi.v_p_n, &rates.v_p_mps, &coordinates.v_p_m, &linear, &link, "/actuators/linear"),
         ],
         settings,
         ctx,
@@ -386,13 +482,12 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<Pa
         contact: s
             .iter()
             .map(|x| match x.contact {
-                Contact::Double => "double",
-                Contact::Left => "left",
-                Contact::Right => "right",
+                Contact::Double => ContactOut::Double,
+                Contact::Left => ContactOut::Left,
+                Contact::Right => ContactOut::Right,
             })
-            .map(String::from)
             .collect(),
-        accelerations: CoordinateSeries::of(s.iter().map(|x| x.accelerations)),
+        accelerations: AccelerationSeries::of(s.iter().map(|x| x.accelerations)),
         left_foot_m: pts(&|x| x.feet[0]),
         right_foot_m: pts(&|x| x.feet[1]),
         base_m: pts(&|x| x.ground.joint(Joint::Base)),
@@ -435,7 +530,7 @@ mod tests {
         let r = parallelogram_gait(serde_json::from_str("{}").unwrap(), &Ctx::detached()).unwrap();
         assert_eq!(r.sizing.joints.len(), 4);
         for (j, peak) in r.sizing.joints.iter().zip(&r.peak_loads) {
-            assert_eq!(j.joints, vec![peak.actuator.clone()]);
+            assert_eq!(serde_json::to_value(&j.joints).unwrap(), serde_json::json!([peak.actuator]));
             let e = j.reports[0].peak_effort;
             assert!((e - peak.quasi_static).abs() < 1e-12 * peak.quasi_static.max(1.0), "{e} vs {peak:?}");
         }

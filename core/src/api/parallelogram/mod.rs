@@ -31,8 +31,8 @@ pub use common::{
 pub use configuration::{ConfigurationRequest, ConfigurationResponse, parallelogram_configuration};
 pub use forward::{ParallelogramForwardRequest, ParallelogramForwardResponse, parallelogram_forward};
 pub use gait::{
-    CoordinateSeries, EffortSeries, ParallelogramActuatorsIn, ParallelogramGaitRequest, ParallelogramGaitResponse,
-    PeakLoad, parallelogram_gait,
+    AccelerationSeries, ContactOut, CoordinateSeries, EffortSeries, ParallelogramActuator, ParallelogramActuatorsIn,
+    ParallelogramGaitRequest, ParallelogramGaitResponse, PeakLoad, RateSeries, parallelogram_gait,
 };
 pub use preset::{ParallelogramPreset, parallelogram_preset};
 pub use turn::{ParallelogramTurnRequest, ParallelogramTurnResponse, TurnProfileIn, parallelogram_turn};

@@ -6,6 +6,7 @@
 
 use super::super::catalog::catalog;
 use super::super::drives::ActuatorRef;
+use super::super::drives::DriveType;
 use super::super::limits::{admit_output, output_values};
 use super::super::memory::Work;
 use super::super::problem::Problem;
@@ -53,7 +54,7 @@ pub(super) struct SeriesColumn<'a> {
     /// Its drive.
     pub drive: Drive,
     /// The drive's wire name.
-    pub drive_name: &'static str,
+    pub drive_type: DriveType,
     /// The request field of its actuator.
     pub at: &'static str,
 }
@@ -97,7 +98,7 @@ pub(super) fn size_series(
         }
     }
     let names: Vec<String> = columns.iter().map(|c| c.name.to_string()).collect();
-    let drive_names: Vec<&'static str> = columns.iter().map(|c| c.drive_name).collect();
+    let drive_types: Vec<DriveType> = columns.iter().map(|c| c.drive_type).collect();
     let at: Vec<&'static str> = columns.iter().map(|c| c.at).collect();
     let groups: Vec<GroupSpec> = columns
         .into_iter()
@@ -112,7 +113,7 @@ pub(super) fn size_series(
     })?;
     Ok(sizing_response(SizingReply {
         names: &names,
-        drive_names: &drive_names,
+        drive_types: &drive_types,
         groups: &groups,
         loads: &loads,
         sized,

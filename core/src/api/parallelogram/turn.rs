@@ -2,6 +2,7 @@
 //! (Virgala et al. 2022 §7.1), its pad servo sized.
 
 use super::super::drives::ActuatorRef;
+use super::super::drives::DriveType;
 use super::super::json;
 use super::super::model::SideName;
 use super::super::problem::Problem;
@@ -242,7 +243,7 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest, ctx: &Ctx) -> Result<Pa
             position: &angle,
             actuator,
             drive: direct,
-            drive_name: "direct",
+            drive_type: DriveType::Direct,
             at: "/actuator",
         }],
         settings,
