@@ -40,6 +40,7 @@ pub struct PoseIn {
     pub robot: RobotRef,
     /// Joint positions by name (rad | m); others at 0.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = json!({})))]
     pub joint_positions: BTreeMap<String, f64>,
     /// Base pose in the slope frame; default: placed so that the lowest
     /// contact sole rests on the slope, base level with it.
@@ -265,6 +266,7 @@ pub struct PushIn {
     pub impulse_ns: f64,
     /// Direction of the push in the ground plane (rad from world +x; π/2 pushes to the left).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = 0.0))]
     pub direction_rad: f64,
     /// When (s), rounded to a sample of the plan.
     pub t_s: f64,
@@ -298,6 +300,7 @@ pub struct PushRequest {
     pub mass_kg: Option<f64>,
     /// Also find the largest push in that direction at that instant by bisection (default false).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = false))]
     pub find_limit: bool,
 }
 

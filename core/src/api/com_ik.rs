@@ -39,7 +39,7 @@ pub struct ComIkRequest {
     pub right_sole: Origin,
     /// Base orientation (world), held fixed; default level, yaw 0.
     #[serde(default)]
-    #[cfg_attr(feature = "openapi", schema(min_items = 3, max_items = 3))]
+    #[cfg_attr(feature = "openapi", schema(default = json!([0.0, 0.0, 0.0]), min_items = 3, max_items = 3))]
     pub base_rpy_rad: [f64; 3],
     /// Where to start the first solve (m, world); default the first target
     /// plus the zero pose's base-to-CoM offset. Later targets start from the

@@ -57,6 +57,7 @@ pub enum DriveSpec {
     Direct {
         /// Joint position at the actuator's zero (rad), default 0.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_direct_mounting_offset_rad))]
         mounting_offset_rad: f64,
     },
     /// A gear or harmonic drive.
@@ -72,20 +73,23 @@ pub enum DriveSpec {
     BallScrewKnee {
         /// Thigh pivot A (m), default (0.235, 0.065).
         #[serde(default)]
-        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
+        #[cfg_attr(feature = "openapi", schema(default = default_ball_screw_knee_thigh_point_m, min_items = 2, max_items = 2))]
         thigh_point_m: Option<[f64; 2]>,
         /// Calf pivot B at q = 0 (m), default (−0.08, 0.065).
         #[serde(default)]
-        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
+        #[cfg_attr(feature = "openapi", schema(default = default_ball_screw_knee_calf_point_m, min_items = 2, max_items = 2))]
         calf_point_m: Option<[f64; 2]>,
         /// Screw lead per revolution (m), default 0.004.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_ball_screw_knee_screw_pitch_m))]
         screw_pitch_m: Option<f64>,
         /// Series spring stiffness (N/m), default 74,000.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_ball_screw_knee_spring_stiffness_n_per_m))]
         spring_stiffness_n_per_m: Option<f64>,
         /// The spring's largest force (N), default 1800.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_ball_screw_knee_spring_max_force_n))]
         spring_max_force_n: Option<f64>,
         /// Screw efficiency, default 0.9 both ways.
         #[serde(default)]
@@ -100,29 +104,35 @@ pub enum DriveSpec {
     ParallelAnkle {
         /// Rod ends on the foot, A1 and A2, in the ankle frame at q = 0 (m).
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_parallel_ankle_foot_points_m))]
         foot_points_m: Option<[[f64; 3]; 2]>,
         /// (y, z) of each slider's line (m).
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_parallel_ankle_slider_lines_m))]
         slider_lines_m: Option<[[f64; 2]; 2]>,
         /// Rod length (m), default 0.185.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_parallel_ankle_rod_length_m))]
         rod_length_m: Option<f64>,
         /// Knee-to-ankle distance (m), default 0.405.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_parallel_ankle_calf_length_m))]
         calf_length_m: Option<f64>,
         /// Cable drum radius of each motor (m), default 0.01.
         #[serde(default)]
-        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
+        #[cfg_attr(feature = "openapi", schema(default = default_parallel_ankle_drum_radius_m, min_items = 2, max_items = 2))]
         drum_radius_m: Option<[f64; 2]>,
         /// Slider travel, as positions along the calf from the ankle (m), default 0.12–0.23.
         #[serde(default)]
-        #[cfg_attr(feature = "openapi", schema(min_items = 2, max_items = 2))]
+        #[cfg_attr(feature = "openapi", schema(default = default_parallel_ankle_slider_travel_m, min_items = 2, max_items = 2))]
         slider_travel_m: Option<[f64; 2]>,
         /// Cable spring stiffness (N/m), default 64,000.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_parallel_ankle_spring_stiffness_n_per_m))]
         spring_stiffness_n_per_m: Option<f64>,
         /// The springs' largest force (N), default 760.
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_parallel_ankle_spring_max_force_n))]
         spring_max_force_n: Option<f64>,
         /// Efficiency per motor, default lossless.
         #[serde(default)]
@@ -140,11 +150,92 @@ pub enum DriveSpec {
         geometry: Option<LinkGeometrySpec>,
         /// Stroke (m), default 0.1 (the L12-100).
         #[serde(default)]
+        #[cfg_attr(feature = "openapi", schema(default = default_linear_link_stroke_m))]
         stroke_m: Option<f64>,
         /// The linkage's efficiency, default lossless.
         #[serde(default)]
         efficiency: Option<EfficiencySpec>,
     },
+}
+
+// The drives' defaults, for the schema (the Rust fields stay `Option`:
+// the internally tagged twin reads them, and `resolve` takes each absent
+// one from the drive's preset parameters). An efficiency's default is in
+// its description only: openapi-python-client rejects an object as the
+// default of an optional object (`tests/tests/generated_clients.rs`).
+#[cfg(feature = "openapi")]
+fn default_direct_mounting_offset_rad() -> f64 {
+    0.0
+}
+
+#[cfg(feature = "openapi")]
+fn default_ball_screw_knee_thigh_point_m() -> [f64; 2] {
+    KneeParams::default().thigh_point_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_ball_screw_knee_calf_point_m() -> [f64; 2] {
+    KneeParams::default().calf_point_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_ball_screw_knee_screw_pitch_m() -> f64 {
+    KneeParams::default().screw_pitch_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_ball_screw_knee_spring_stiffness_n_per_m() -> f64 {
+    KneeParams::default().spring_stiffness_n_per_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_ball_screw_knee_spring_max_force_n() -> f64 {
+    KneeParams::default().spring_max_force_n
+}
+
+#[cfg(feature = "openapi")]
+fn default_parallel_ankle_foot_points_m() -> [[f64; 3]; 2] {
+    AnkleParams::default().foot_points_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_parallel_ankle_slider_lines_m() -> [[f64; 2]; 2] {
+    AnkleParams::default().slider_lines_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_parallel_ankle_rod_length_m() -> f64 {
+    AnkleParams::default().rod_length_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_parallel_ankle_calf_length_m() -> f64 {
+    AnkleParams::default().calf_length_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_parallel_ankle_drum_radius_m() -> [f64; 2] {
+    AnkleParams::default().drum_radius_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_parallel_ankle_slider_travel_m() -> [f64; 2] {
+    AnkleParams::default().slider_travel_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_parallel_ankle_spring_stiffness_n_per_m() -> f64 {
+    AnkleParams::default().spring_stiffness_n_per_m
+}
+
+#[cfg(feature = "openapi")]
+fn default_parallel_ankle_spring_max_force_n() -> f64 {
+    AnkleParams::default().spring_max_force_n
+}
+
+#[cfg(feature = "openapi")]
+fn default_linear_link_stroke_m() -> f64 {
+    LinearLinkParams::virgala2022_l12().stroke_m
 }
 
 /// [`DriveSpec`] read externally tagged ([`json::InternallyTagged`]).

@@ -53,15 +53,19 @@ pub struct ReadingIn {
 pub struct FtSetup {
     /// Left sensor pose in the left sole frame (default: at the sole origin, sole axes).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = Origin::default))]
     pub left_sensor: Origin,
     /// Right sensor pose in the right sole frame.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = Origin::default))]
     pub right_sensor: Origin,
     /// Left sole pose in the world (default: the world origin).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = Origin::default))]
     pub left_sole: Origin,
     /// Right sole pose in the world.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = Origin::default))]
     pub right_sole: Origin,
     /// Least normal force of a loaded foot (N), default 1.
     #[serde(default = "default_threshold")]
@@ -317,41 +321,68 @@ fn compute(
 }
 
 /// Query parameters of the CSV form: where the sensors and the soles are.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::IntoParams))]
 #[cfg_attr(feature = "openapi", into_params(parameter_in = Query))]
 #[serde(deny_unknown_fields)]
 pub struct FtCsvQuery {
     /// Both sensors' height above their sole (m), axes parallel to the sole; default 0.
     #[serde(default)]
-    pub sensor_height_m: Option<f64>,
+    #[cfg_attr(feature = "openapi", param(default = 0.0))]
+    pub sensor_height_m: f64,
     /// Left sole x, y (m) and yaw (rad) in the world (when the CSV has no pose columns); default 0.
     #[serde(default)]
-    pub left_x_m: Option<f64>,
+    #[cfg_attr(feature = "openapi", param(default = 0.0))]
+    pub left_x_m: f64,
     /// Left sole y (m).
     #[serde(default)]
-    pub left_y_m: Option<f64>,
+    #[cfg_attr(feature = "openapi", param(default = 0.0))]
+    pub left_y_m: f64,
     /// Left sole yaw (rad).
     #[serde(default)]
-    pub left_yaw_rad: Option<f64>,
+    #[cfg_attr(feature = "openapi", param(default = 0.0))]
+    pub left_yaw_rad: f64,
     /// Right sole x (m).
     #[serde(default)]
-    pub right_x_m: Option<f64>,
+    #[cfg_attr(feature = "openapi", param(default = 0.0))]
+    pub right_x_m: f64,
     /// Right sole y (m).
     #[serde(default)]
-    pub right_y_m: Option<f64>,
+    #[cfg_attr(feature = "openapi", param(default = 0.0))]
+    pub right_y_m: f64,
     /// Right sole yaw (rad).
     #[serde(default)]
-    pub right_yaw_rad: Option<f64>,
+    #[cfg_attr(feature = "openapi", param(default = 0.0))]
+    pub right_yaw_rad: f64,
     /// Friction coefficient for the friction check, in (0, 10].
     #[serde(default)]
     pub mu: Option<f64>,
     /// Least normal force of a loaded foot (N), default 1.
-    #[serde(default)]
-    pub threshold_n: Option<f64>,
+    #[serde(default = "default_threshold")]
+    #[cfg_attr(feature = "openapi", param(default = default_threshold))]
+    pub threshold_n: f64,
     /// Sample period (s), in (0, 1], when the CSV has no `t_s` column; default 0.005.
-    #[serde(default)]
-    pub dt_s: Option<f64>,
+    #[serde(default = "super::gait::default_dt")]
+    #[cfg_attr(feature = "openapi", param(default = super::gait::default_dt))]
+    pub dt_s: f64,
+}
+
+impl Default for FtCsvQuery {
+    /// No query string: every default.
+    fn default() -> FtCsvQuery {
+        FtCsvQuery {
+            sensor_height_m: 0.0,
+            left_x_m: 0.0,
+            left_y_m: 0.0,
+            left_yaw_rad: 0.0,
+            right_x_m: 0.0,
+            right_y_m: 0.0,
+            right_yaw_rad: 0.0,
+            mu: None,
+            threshold_n: default_threshold(),
+            dt_s: super::gait::default_dt(),
+        }
+    }
 }
 
 /// The CSV columns, per foot: force, moment, and optionally the sole pose.
@@ -425,21 +456,15 @@ pub fn ft_zmp_csv(csv: &str, query: &FtCsvQuery, ctx: &Ctx) -> Result<FtZmpRespo
     let wrenches = [wrench_cols("left")?, wrench_cols("right")?];
     let poses = ["left", "right"].map(|side| POSE_COLUMNS.map(|c| col(format!("{side}_{c}"))));
     let t_col = col("t_s".into());
-    let height = query.sensor_height_m.unwrap_or(0.0);
+    let height = query.sensor_height_m;
     let setup = FtSetup {
         left_sensor: Origin { xyz_m: [0.0, 0.0, height], rpy_rad: [0.0; 3] },
         right_sensor: Origin { xyz_m: [0.0, 0.0, height], rpy_rad: [0.0; 3] },
-        left_sole: Origin {
-            xyz_m: [query.left_x_m.unwrap_or(0.0), query.left_y_m.unwrap_or(0.0), 0.0],
-            rpy_rad: [0.0, 0.0, query.left_yaw_rad.unwrap_or(0.0)],
-        },
-        right_sole: Origin {
-            xyz_m: [query.right_x_m.unwrap_or(0.0), query.right_y_m.unwrap_or(0.0), 0.0],
-            rpy_rad: [0.0, 0.0, query.right_yaw_rad.unwrap_or(0.0)],
-        },
-        threshold_n: query.threshold_n.unwrap_or(DEFAULT_CONTACT_THRESHOLD),
+        left_sole: Origin { xyz_m: [query.left_x_m, query.left_y_m, 0.0], rpy_rad: [0.0, 0.0, query.left_yaw_rad] },
+        right_sole: Origin { xyz_m: [query.right_x_m, query.right_y_m, 0.0], rpy_rad: [0.0, 0.0, query.right_yaw_rad] },
+        threshold_n: query.threshold_n,
         mu: query.mu,
-        dt_s: query.dt_s.unwrap_or(super::gait::DEFAULT_SAMPLE_PERIOD_S),
+        dt_s: query.dt_s,
     };
     let soles = [iso(&setup.left_sole, "/left_x_m")?, iso(&setup.right_sole, "/right_x_m")?];
     let mut readings = Vec::new();

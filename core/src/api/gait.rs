@@ -81,6 +81,7 @@ pub struct PlacementIn {
     pub y_m: f64,
     /// Yaw about world z (rad).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = 0.0))]
     pub yaw_rad: f64,
 }
 
@@ -97,6 +98,7 @@ pub struct StepIn {
     pub y_m: f64,
     /// Landing yaw (rad).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = 0.0))]
     pub yaw_rad: f64,
     /// Lift-off time (s), after the previous touch-down.
     pub liftoff_s: f64,

@@ -32,9 +32,11 @@ pub struct ForwardKinematicsRequest {
     pub robot: RobotRef,
     /// Joint positions by joint name (rad | m); joints not named are at 0.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = json!({})))]
     pub joint_positions: BTreeMap<String, f64>,
     /// Base link pose in the world; the identity if omitted.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = Origin::default))]
     pub base: Origin,
     /// Feet in contact with the ground, for the support polygon
     /// (default both).
@@ -43,6 +45,7 @@ pub struct ForwardKinematicsRequest {
     pub contact: Vec<SideName>,
     /// Also return the CoM Jacobian (default false).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = false))]
     pub com_jacobian: bool,
 }
 

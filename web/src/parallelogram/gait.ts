@@ -12,7 +12,7 @@ import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, type ShownProblem, problemOf } from "../shared/errors";
 import { INPUT_UNITS, fixed, mm, radToDeg, sig4, small } from "../shared/format";
-import { clamp, type FieldSpec, getPointer, numberField, readNumber, setPointer } from "../shared/fields";
+import { clamp, type FieldSpec, getPointer, numberField, readNumber, setPointer, shownDefault } from "../shared/fields";
 import { type Window, drawParallelogram, fitWindow, toGravity } from "./figure";
 import { effortDisplay, peakRating, renderSizing, sizingHead } from "./sizing";
 import { Playback } from "../shared/playback";
@@ -23,15 +23,15 @@ import { type PlotDecor, type PlotSeries, SeriesPlot } from "../shared/series-pl
 const SOURCE = "parallelogram-gait";
 
 const FIELDS: readonly FieldSpec[] = [
-  { pointer: "/step_length_m", label: "Step length", unit: "mm", step: 5, placeholder: "40", title: "How far each landing foot ends ahead of the stance foot (> 0); default 40 mm." },
-  { pointer: "/step_height_m", label: "Step height", unit: "mm", step: 1, placeholder: "20", title: "The swing foot's lift (> 0); default 20 mm." },
-  { pointer: "/base_height_m", label: "Base height", unit: "mm", step: 1, placeholder: "90", title: "The base above the ground plane; default the preset's standing height, 90 mm." },
-  { pointer: "/slope_rad", label: "Slope φ", unit: "deg", step: 0.5, placeholder: "0", title: "The slope in the walking direction, > 0 uphill; default 0°." },
-  { pointer: "/steps", label: "Steps", unit: "count", step: 1, placeholder: "2", title: "Number of steps, 1–100; default 2." },
-  { pointer: "/dt_s", label: "Sample period dt", unit: "ms", step: 5, placeholder: "20", title: "Sample period; default 20 ms (at most 100,000 samples)." },
-  { pointer: "/friction_coefficient", label: "Friction μ", unit: "plain", step: 0.05, placeholder: "0.8", title: "μ to check the friction the feet need against; default 0.8 (Virgala et al. 2022 §7.2: rubber on dry concrete)." },
-  { pointer: "/actuators/safety_factor", label: "Safety factor S", unit: "plain", step: 0.1, placeholder: "1.5", title: "Multiplies every demand (≥ 1); default 1.5." },
-  { pointer: "/actuators/supply_v", label: "Supply [V]", unit: "plain", step: 0.1, placeholder: "6", title: "The supply voltage the ratings are taken at; default 6 V (the paper's)." },
+  { pointer: "/step_length_m", label: "Step length", unit: "mm", step: 5, placeholder: shownDefault(GAIT_DEFAULTS.step_length_m, "mm"), title: `How far each landing foot ends ahead of the stance foot (> 0); default ${shownDefault(GAIT_DEFAULTS.step_length_m, "mm")} mm.` },
+  { pointer: "/step_height_m", label: "Step height", unit: "mm", step: 1, placeholder: shownDefault(GAIT_DEFAULTS.step_height_m, "mm"), title: `The swing foot's lift (> 0); default ${shownDefault(GAIT_DEFAULTS.step_height_m, "mm")} mm.` },
+  { pointer: "/base_height_m", label: "Base height", unit: "mm", step: 1, placeholder: shownDefault(GAIT_DEFAULTS.base_height_m, "mm"), title: `The base above the ground plane; default the preset's standing height, ${shownDefault(GAIT_DEFAULTS.base_height_m, "mm")} mm.` },
+  { pointer: "/slope_rad", label: "Slope φ", unit: "deg", step: 0.5, placeholder: shownDefault(GAIT_DEFAULTS.slope_rad, "deg"), title: `The slope in the walking direction, > 0 uphill; default ${shownDefault(GAIT_DEFAULTS.slope_rad, "deg")}°.` },
+  { pointer: "/steps", label: "Steps", unit: "count", step: 1, placeholder: shownDefault(GAIT_DEFAULTS.steps, "count"), title: `Number of steps, 1–100; default ${shownDefault(GAIT_DEFAULTS.steps, "count")}.` },
+  { pointer: "/dt_s", label: "Sample period dt", unit: "ms", step: 5, placeholder: shownDefault(GAIT_DEFAULTS.dt_s, "ms"), title: `Sample period; default ${shownDefault(GAIT_DEFAULTS.dt_s, "ms")} ms (at most 100,000 samples).` },
+  { pointer: "/friction_coefficient", label: "Friction μ", unit: "plain", step: 0.05, placeholder: shownDefault(GAIT_DEFAULTS.friction_coefficient, "plain"), title: `μ to check the friction the feet need against; default ${shownDefault(GAIT_DEFAULTS.friction_coefficient, "plain")} (Virgala et al. 2022 §7.2: rubber on dry concrete).` },
+  { pointer: "/actuators/safety_factor", label: "Safety factor S", unit: "plain", step: 0.1, placeholder: shownDefault(GAIT_DEFAULTS.safety_factor, "plain"), title: `Multiplies every demand (≥ 1); default ${shownDefault(GAIT_DEFAULTS.safety_factor, "plain")}.` },
+  { pointer: "/actuators/supply_v", label: "Supply [V]", unit: "plain", step: 0.1, placeholder: shownDefault(GAIT_DEFAULTS.supply_v, "plain"), title: `The supply voltage the ratings are taken at; default ${shownDefault(GAIT_DEFAULTS.supply_v, "plain")} V (the paper's).` },
 ];
 
 const PHASES = "/phase_durations_s";

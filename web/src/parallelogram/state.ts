@@ -8,6 +8,7 @@
 // `POST /v1/parallelogram/turn`. A permalink is `#/parallelogram?s=`
 // followed by that JSON, compressed (`shared/permalink`); opening it
 // restores every input and re-runs the three.
+import { SPEC_DEFAULTS } from "../spec-defaults";
 import { decodeState, encodeState } from "../shared/permalink";
 import type { ParallelogramConfigurationRequest, ParallelogramGaitRequest, ParallelogramTurnRequest } from "../shared/schema";
 
@@ -51,19 +52,15 @@ export const PAPER = {
   pass2M: 0.0001,
 } as const;
 
-/** The core's defaults of the gait request (its schema's descriptions), shown as placeholders. */
+/** The core's defaults of the gait request and its actuators (the spec's `default`s), shown as placeholders. */
 export const GAIT_DEFAULTS = {
-  step_length_m: 0.04,
-  step_height_m: 0.02,
-  base_height_m: 0.09,
-  slope_rad: 0,
-  steps: 2,
-  phase_durations_s: [1, 2, 2, 2, 2, 2],
-  dt_s: 0.02,
-  friction_coefficient: 0.8,
-  safety_factor: 1.5,
-  supply_v: 6,
+  ...SPEC_DEFAULTS.ParallelogramGaitRequest,
+  safety_factor: SPEC_DEFAULTS.ParallelogramActuatorsIn.safety_factor,
+  supply_v: SPEC_DEFAULTS.ParallelogramActuatorsIn.supply_v,
 } as const;
+
+/** The core's defaults of the turn request. */
+export const TURN_DEFAULTS = SPEC_DEFAULTS.ParallelogramTurnRequest;
 
 /** The explorer's first configuration: the right foot 40 mm ahead, the CoG midway, flat ground. */
 export const DEFAULT_CONFIG: ParallelogramConfigurationRequest = {

@@ -10,29 +10,29 @@ import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, type ShownProblem, problemOf } from "../shared/errors";
 import { INPUT_UNITS, fixed, sig4 } from "../shared/format";
-import { type FieldSpec, getPointer, numberField, readNumber, setPointer } from "../shared/fields";
+import { type FieldSpec, getPointer, numberField, readNumber, setPointer, shownDefault } from "../shared/fields";
 import { peakRating, renderSizing, sizingHead } from "./sizing";
-import { PAPER, PAPER_SOURCE } from "./state";
+import { PAPER, PAPER_SOURCE, TURN_DEFAULTS as TURN } from "./state";
 import type { ActuatorSpec, FieldError, ParallelogramTurnRequest, ParallelogramTurnResponse } from "../shared/schema";
 import { SeriesPlot } from "../shared/series-plot";
 
 const SOURCE = "parallelogram-turn";
 
 const FIELDS: readonly FieldSpec[] = [
-  { pointer: "/angle_rad", label: "Angle", unit: "deg", step: 5, placeholder: "30", title: "The turn, > 0 to the left, 0 < |angle| ≤ 180°; default 30° (the paper's)." },
-  { pointer: "/duration_s", label: "Duration", unit: "s", step: 0.25, placeholder: "2", title: "How long the turn takes (≥ 1 ms); default 2 s (the paper's)." },
+  { pointer: "/angle_rad", label: "Angle", unit: "deg", step: 5, placeholder: shownDefault(TURN.angle_rad, "deg"), title: `The turn, > 0 to the left, 0 < |angle| ≤ 180°; default ${shownDefault(TURN.angle_rad, "deg")}° (the paper's).` },
+  { pointer: "/duration_s", label: "Duration", unit: "s", step: 0.25, placeholder: shownDefault(TURN.duration_s, "s"), title: `How long the turn takes (≥ 1 ms); default ${shownDefault(TURN.duration_s, "s")} s (the paper's).` },
   { pointer: "/profile/ramp_s", label: "Ramp (trapezoid)", unit: "s", step: 0.05, placeholder: "required", title: "The trapezoidal profile's acceleration and deceleration time (s); only with the trapezoid." },
-  { pointer: "/dt_s", label: "Sample period dt", unit: "ms", step: 5, placeholder: "10", title: "Sample period; default 10 ms." },
-  { pointer: "/track_m", label: "Track", unit: "mm", step: 5, placeholder: "60", title: "The lateral distance between the sole centres; default 60 mm (ours: the paper gives none)." },
-  { pointer: "/sole_width_m", label: "Sole width", unit: "mm", step: 5, placeholder: "80", title: "Each sole's width, for the feet's own yaw inertia; default 80 mm." },
-  { pointer: "/pad_radius_m", label: "Pad radius", unit: "mm", step: 1, placeholder: "20", title: "The rotating pad's radius, for its grip; default 20 mm." },
-  { pointer: "/friction_coefficient", label: "Friction μ", unit: "plain", step: 0.05, placeholder: "0.8", title: "μ between pad and ground; default 0.8 (Virgala et al. 2022 §7.2)." },
-  { pointer: "/base_height_m", label: "Base height", unit: "mm", step: 1, placeholder: "90", title: "The base above the stance sole's plane; default 90 mm." },
-  { pointer: "/lift_m", label: "Other foot's lift", unit: "mm", step: 1, placeholder: "20", title: "How far the other foot is lifted while the robot turns; default 20 mm." },
-  { pointer: "/slope_rad", label: "Slope φ", unit: "deg", step: 0.5, placeholder: "0", title: "The slope, > 0 uphill; default 0°." },
+  { pointer: "/dt_s", label: "Sample period dt", unit: "ms", step: 5, placeholder: shownDefault(TURN.dt_s, "ms"), title: `Sample period; default ${shownDefault(TURN.dt_s, "ms")} ms.` },
+  { pointer: "/track_m", label: "Track", unit: "mm", step: 5, placeholder: shownDefault(TURN.track_m, "mm"), title: `The lateral distance between the sole centres; default ${shownDefault(TURN.track_m, "mm")} mm (ours: the paper gives none).` },
+  { pointer: "/sole_width_m", label: "Sole width", unit: "mm", step: 5, placeholder: shownDefault(TURN.sole_width_m, "mm"), title: `Each sole's width, for the feet's own yaw inertia; default ${shownDefault(TURN.sole_width_m, "mm")} mm.` },
+  { pointer: "/pad_radius_m", label: "Pad radius", unit: "mm", step: 1, placeholder: shownDefault(TURN.pad_radius_m, "mm"), title: `The rotating pad's radius, for its grip; default ${shownDefault(TURN.pad_radius_m, "mm")} mm.` },
+  { pointer: "/friction_coefficient", label: "Friction μ", unit: "plain", step: 0.05, placeholder: shownDefault(TURN.friction_coefficient, "plain"), title: `μ between pad and ground; default ${shownDefault(TURN.friction_coefficient, "plain")} (Virgala et al. 2022 §7.2).` },
+  { pointer: "/base_height_m", label: "Base height", unit: "mm", step: 1, placeholder: shownDefault(TURN.base_height_m, "mm"), title: `The base above the stance sole's plane; default ${shownDefault(TURN.base_height_m, "mm")} mm.` },
+  { pointer: "/lift_m", label: "Other foot's lift", unit: "mm", step: 1, placeholder: shownDefault(TURN.lift_m, "mm"), title: `How far the other foot is lifted while the robot turns; default ${shownDefault(TURN.lift_m, "mm")} mm.` },
+  { pointer: "/slope_rad", label: "Slope φ", unit: "deg", step: 0.5, placeholder: shownDefault(TURN.slope_rad, "deg"), title: `The slope, > 0 uphill; default ${shownDefault(TURN.slope_rad, "deg")}°.` },
   { pointer: "/yaw_inertia_kg_m2", label: "Yaw inertia [kg·m²]", unit: "plain", step: 0.0001, placeholder: "computed", title: "A yaw inertia about the pad axis from CAD, instead of the core's lower bound (the parts as point masses, the soles as plates)." },
-  { pointer: "/safety_factor", label: "Safety factor S", unit: "plain", step: 0.1, placeholder: "1.5", title: "Multiplies every demand (≥ 1); default 1.5." },
-  { pointer: "/supply_v", label: "Supply [V]", unit: "plain", step: 0.1, placeholder: "6", title: "The supply voltage the rating is taken at; default 6 V." },
+  { pointer: "/safety_factor", label: "Safety factor S", unit: "plain", step: 0.1, placeholder: shownDefault(TURN.safety_factor, "plain"), title: `Multiplies every demand (≥ 1); default ${shownDefault(TURN.safety_factor, "plain")}.` },
+  { pointer: "/supply_v", label: "Supply [V]", unit: "plain", step: 0.1, placeholder: shownDefault(TURN.supply_v, "plain"), title: `The supply voltage the rating is taken at; default ${shownDefault(TURN.supply_v, "plain")} V.` },
 ];
 
 const COLOR = { angle: "#0e7490", torque: "#1d4ed8", slip: "#15803d", rating: "#b91c1c", paper: "#7c3aed" } as const;

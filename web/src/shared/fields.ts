@@ -39,6 +39,11 @@ export function numberField(spec: NumberFieldSpec, pointer: string): {
   return { field, input };
 }
 
+/** A core default (wire units) as a field shows it: the placeholder of an empty field. */
+export function shownDefault(wire: number, unit: InputUnit): string {
+  return String(INPUT_UNITS[unit].fromWire(wire));
+}
+
 /** A number input's value in wire units; undefined when empty (the core's default) or not a number. */
 export function readNumber(input: HTMLInputElement, unit: InputUnit, problems: FieldError[]): number | undefined {
   if (input.validity.badInput) {

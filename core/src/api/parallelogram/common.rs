@@ -11,7 +11,6 @@ use crate::parallelogram::{
     CogOffsets, Coordinates, Dimensions, FramePoints, Joint, Masses, Method, ModelField, ParallelogramError,
     ParallelogramModel, ParallelogramParams, Part, Pose, Quantity,
 };
-use crate::stability::friction::RUBBER_ON_DRY_CONCRETE;
 use serde::{Deserialize, Serialize};
 
 /// The dimensional constants of Fig. 4 (m).
@@ -281,6 +280,15 @@ impl From<MethodName> for Method {
     }
 }
 
+impl From<Method> for MethodName {
+    fn from(m: Method) -> MethodName {
+        match m {
+            Method::TwoPass => MethodName::TwoPass,
+            Method::Exact => MethodName::Exact,
+        }
+    }
+}
+
 /// The generalised coordinates.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -381,11 +389,6 @@ impl From<Efforts> for EffortsOut {
     fn from(e: Efforts) -> Self {
         EffortsOut { alpha_nm: e.alpha, beta_nm: e.beta, v_l_n: e.v_l, v_p_n: e.v_p }
     }
-}
-
-/// μ, default 0.8 (rubber on dry concrete), checked at `at`.
-pub(super) fn positive_mu(mu: Option<f64>, at: &str) -> Result<f64, Problem> {
-    super::super::limits::FRICTION.check(at, mu.unwrap_or(RUBBER_ON_DRY_CONCRETE))
 }
 
 #[cfg(test)]

@@ -34,6 +34,7 @@ pub struct ConfigurationRequest {
     pub x_p_m: f64,
     /// y_P: its height above the left sole's plane (m); < 0 when the left foot is lifted.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = 0.0))]
     pub y_p_m: f64,
     /// v_Z: the base (point Z) above the left sole's plane (m).
     pub v_z_m: f64,
@@ -42,13 +43,16 @@ pub struct ConfigurationRequest {
     pub x_t_m: f64,
     /// The slope in the walking direction (rad), > 0 uphill, |slope| < π/2; default 0.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = 0.0))]
     pub slope_rad: f64,
     /// The standing foot whose sole plane the projection is onto (default
     /// `left`, the paper's; `right` for a right stance with the left foot lifted).
     #[serde(default = "default_support")]
+    #[cfg_attr(feature = "openapi", schema(default = default_support))]
     pub support: SideName,
     /// `two_pass` (default, the paper's) or `exact`.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = MethodName::default))]
     pub method: MethodName,
 }
 

@@ -53,6 +53,7 @@ pub struct ParallelogramForwardRequest {
     pub coordinates: CoordinatesWire,
     /// The slope (rad), > 0 uphill, |slope| < π/2; default 0.
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = 0.0))]
     pub slope_rad: f64,
 }
 

@@ -3,6 +3,7 @@
 
 use super::super::drives::ActuatorRef;
 use super::super::drives::DriveType;
+use super::super::limits::FRICTION;
 use super::super::limits::{MAX_OUTPUT_VALUES, admit_output, output_values};
 use super::super::memory::Work;
 use super::super::model::SideName;
@@ -10,13 +11,17 @@ use super::super::problem::Problem;
 use super::super::sizing::SizingResponse;
 use super::super::units::Unit;
 use super::super::{Ctx, Warning};
-use super::common::{MethodName, ParallelogramModelIn, PointNames, point_names, positive_mu, problem, resolve_model};
-use super::sizing::{SeriesColumn, actuator_for, direct_drive, prismatic_link, settings, size_series};
+use super::common::{MethodName, ParallelogramModelIn, PointNames, point_names, problem, resolve_model};
+use super::sizing::{
+    PAPER_ANKLE_SERVO, PAPER_LINEAR_ACTUATOR, SeriesColumn, actuator_for, direct_drive, paper_supply_v, prismatic_link,
+    settings, size_series,
+};
 use crate::actuation::Drive;
 use crate::actuation::catalog::Actuator;
 use crate::parallelogram::gait::{GaitParams, GaitSample, gait};
 use crate::parallelogram::loads::{Contact, Efforts};
 use crate::parallelogram::{Coordinates, Joint, Part, Quantity, SagittalPoint};
+use crate::stability::friction::RUBBER_ON_DRY_CONCRETE;
 use serde::{Deserialize, Serialize};
 
 /// The actuators to size a gait's loads against.
@@ -26,26 +31,34 @@ use serde::{Deserialize, Serialize};
 pub struct ParallelogramActuatorsIn {
     /// The two ankle servos (α, β): a catalogue id or inline; default `hitec_hs645mg` (the paper's).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = json!(PAPER_ANKLE_SERVO)))]
     pub ankle: Option<ActuatorRef>,
     /// The two linear actuators (v_L, v_P); default `actuonix_l12_100_50`
     /// (the L12 with the paper's 56 g and 100 mm stroke; `firgelli_l12_virgala2022`
     /// is the paper's own 24.5 N rating).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = json!(PAPER_LINEAR_ACTUATOR)))]
     pub linear: Option<ActuatorRef>,
     /// Multiplies every demand (≥ 1).
     #[serde(default = "super::super::sizing::default_safety_factor")]
     #[cfg_attr(feature = "openapi", schema(default = super::super::sizing::default_safety_factor, minimum = 1.0))]
     pub safety_factor: f64,
-    /// Supply voltage (V), default 6 (the paper's ratings are at 6 V).
-    #[serde(default)]
-    pub supply_v: Option<f64>,
+    /// Supply voltage (V), > 0; default 6 (the paper's ratings are at 6 V).
+    #[serde(default = "paper_supply_v")]
+    #[cfg_attr(feature = "openapi", schema(default = paper_supply_v, exclusive_minimum = 0.0))]
+    pub supply_v: f64,
 }
 
 impl Default for ParallelogramActuatorsIn {
     /// The paper's actuators at the default safety factor: what an absent
     /// `actuators` means.
     fn default() -> Self {
-        Self { ankle: None, linear: None, safety_factor: super::super::sizing::default_safety_factor(), supply_v: None }
+        Self {
+            ankle: None,
+            linear: None,
+            safety_factor: super::super::sizing::default_safety_factor(),
+            supply_v: paper_supply_v(),
+        }
     }
 }
 
@@ -62,42 +75,96 @@ pub struct ParallelogramGaitRequest {
     #[serde(default)]
     pub model: Option<ParallelogramModelIn>,
     /// How far each landing foot ends ahead of the stance foot (m), > 0; default 0.04.
-    #[serde(default)]
-    pub step_length_m: Option<f64>,
+    #[serde(default = "gait_step_length_m")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_step_length_m))]
+    pub step_length_m: f64,
     /// The swing foot's lift (m), > 0; default 0.02.
-    #[serde(default)]
-    pub step_height_m: Option<f64>,
+    #[serde(default = "gait_step_height_m")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_step_height_m))]
+    pub step_height_m: f64,
     /// The base above the ground plane (m); default the preset's standing height, 0.09.
-    #[serde(default)]
-    pub base_height_m: Option<f64>,
+    #[serde(default = "gait_base_height_m")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_base_height_m))]
+    pub base_height_m: f64,
     /// The slope (rad), > 0 uphill; default 0.
-    #[serde(default)]
-    pub slope_rad: Option<f64>,
+    #[serde(default = "gait_slope_rad")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_slope_rad))]
+    pub slope_rad: f64,
     /// Number of steps, 1–100; default 2.
-    #[serde(default)]
-    pub steps: Option<usize>,
+    #[serde(default = "gait_steps")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_steps))]
+    pub steps: usize,
     /// The foot that swings first; default `left` (the paper's).
-    #[serde(default)]
-    pub first_swing: Option<SideName>,
+    #[serde(default = "gait_first_swing")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_first_swing))]
+    pub first_swing: SideName,
     /// Durations of Fig. 10's phases 1–6 (s): 1 and 6 ≥ 0, 2–5 > 0; default [1, 2, 2, 2, 2, 2].
-    #[serde(default)]
-    #[cfg_attr(feature = "openapi", schema(min_items = 6, max_items = 6))]
-    pub phase_durations_s: Option<[f64; 6]>,
+    #[serde(default = "gait_phase_durations_s")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_phase_durations_s, min_items = 6, max_items = 6))]
+    pub phase_durations_s: [f64; 6],
     /// Sample period (s), in (0, 1], at most 100,000 samples; default 0.02.
-    #[serde(default)]
-    pub dt_s: Option<f64>,
+    #[serde(default = "gait_dt_s")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_dt_s))]
+    pub dt_s: f64,
     /// `two_pass` (default) or `exact`.
-    #[serde(default)]
-    pub method: Option<MethodName>,
+    #[serde(default = "gait_method")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_method))]
+    pub method: MethodName,
     /// μ to check the friction the feet need against, in (0, 10]; default 0.8 (Virgala et al. 2022 §7.2).
-    #[serde(default)]
-    pub friction_coefficient: Option<f64>,
+    #[serde(default = "gait_friction_coefficient")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_friction_coefficient))]
+    pub friction_coefficient: f64,
     /// The actuators to size against; default the paper's.
     #[serde(default)]
     pub actuators: Option<ParallelogramActuatorsIn>,
     /// Include every point of every sample (`joints_m`, `parts_m`), default true.
-    #[serde(default)]
-    pub points: Option<bool>,
+    #[serde(default = "gait_points")]
+    #[cfg_attr(feature = "openapi", schema(default = gait_points))]
+    pub points: bool,
+}
+
+fn gait_step_length_m() -> f64 {
+    GaitParams::preset().step_length
+}
+
+fn gait_step_height_m() -> f64 {
+    GaitParams::preset().step_height
+}
+
+fn gait_base_height_m() -> f64 {
+    GaitParams::preset().base_height
+}
+
+fn gait_slope_rad() -> f64 {
+    GaitParams::preset().slope
+}
+
+fn gait_steps() -> usize {
+    GaitParams::preset().steps
+}
+
+fn gait_first_swing() -> SideName {
+    GaitParams::preset().first_swing.into()
+}
+
+fn gait_phase_durations_s() -> [f64; 6] {
+    GaitParams::preset().phase_durations
+}
+
+fn gait_dt_s() -> f64 {
+    GaitParams::preset().dt
+}
+
+fn gait_method() -> MethodName {
+    GaitParams::preset().method.into()
+}
+
+fn gait_friction_coefficient() -> f64 {
+    RUBBER_ON_DRY_CONCRETE
+}
+
+fn gait_points() -> bool {
+    true
 }
 
 /// Four actuator-effort series.
@@ -362,22 +429,21 @@ const PARALLELOGRAM_POINT_FIELDS_PER_SAMPLE: usize = 2 * (Joint::ALL.len() + Par
 /// Generates a static gait and sizes its actuators.
 pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<ParallelogramGaitResponse, Problem> {
     let model = resolve_model(&req.model)?;
-    let d = GaitParams::preset();
     let params = GaitParams {
-        step_length: req.step_length_m.unwrap_or(d.step_length),
-        step_height: req.step_height_m.unwrap_or(d.step_height),
-        base_height: req.base_height_m.unwrap_or(d.base_height),
-        slope: req.slope_rad.unwrap_or(d.slope),
-        steps: req.steps.unwrap_or(d.steps),
-        first_swing: req.first_swing.map_or(d.first_swing, Into::into),
-        phase_durations: req.phase_durations_s.unwrap_or(d.phase_durations),
-        dt: req.dt_s.unwrap_or(d.dt),
-        method: req.method.map_or(d.method, Into::into),
+        step_length: req.step_length_m,
+        step_height: req.step_height_m,
+        base_height: req.base_height_m,
+        slope: req.slope_rad,
+        steps: req.steps,
+        first_swing: req.first_swing.into(),
+        phase_durations: req.phase_durations_s,
+        dt: req.dt_s,
+        method: req.method.into(),
     };
-    let mu = positive_mu(req.friction_coefficient, "/friction_coefficient")?;
+    let mu = FRICTION.check("/friction_coefficient", req.friction_coefficient)?;
     super::super::limits::SAMPLE_PERIOD.check("/dt_s", params.dt)?;
     params.check().map_err(|e| problem(e, &gait_pointer))?;
-    let points = req.points.unwrap_or(true);
+    let points = req.points;
     let per_sample =
         PARALLELOGRAM_GAIT_FIELDS_PER_SAMPLE + if points { PARALLELOGRAM_POINT_FIELDS_PER_SAMPLE } else { 0 };
     let n = params.sample_count();
@@ -420,8 +486,8 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<Pa
     ];
     let acts = req.actuators.clone().unwrap_or_default();
     let settings = settings(acts.safety_factor, acts.supply_v, "/actuators")?;
-    let ankle = acts.ankle.clone().unwrap_or_else(|| ActuatorRef::Id("hitec_hs645mg".into()));
-    let linear = acts.linear.clone().unwrap_or_else(|| ActuatorRef::Id("actuonix_l12_100_50".into()));
+    let ankle = acts.ankle.clone().unwrap_or_else(|| ActuatorRef::Id(PAPER_ANKLE_SERVO.into()));
+    let linear = acts.linear.clone().unwrap_or_else(|| ActuatorRef::Id(PAPER_LINEAR_ACTUATOR.into()));
     let at_model = |e: crate::actuation::DriveError| Problem::invalid("/model/stroke_range_m", e.to_string());
     let (direct, link) =
         (direct_drive().map_err(at_model)?, prismatic_link(model.params().stroke_range).map_err(at_model)?);

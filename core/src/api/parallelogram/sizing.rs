@@ -19,8 +19,17 @@ use crate::actuation::{
     Drive, DriveError, LinearLink, LinearLinkParams, LinkGeometry, ServoDrive, ServoParams, SignedDrive,
 };
 
+/// The paper's ankle servos (α, β), the default.
+pub(super) const PAPER_ANKLE_SERVO: &str = "hitec_hs645mg";
+/// The default linear actuators (v_L, v_P): the L12 with the paper's mass and stroke.
+pub(super) const PAPER_LINEAR_ACTUATOR: &str = "actuonix_l12_100_50";
+/// The paper's pad servo, the default.
+pub(super) const PAPER_PAD_SERVO: &str = "hitec_hs82mg";
+
 /// The default supply of the paper's checks (V).
-pub(super) const PAPER_SUPPLY_V: f64 = 6.0;
+pub(super) fn paper_supply_v() -> f64 {
+    6.0
+}
 
 /// The ankle and pad servos' drive: direct, no offset.
 pub(super) fn direct_drive() -> Result<Drive, DriveError> {
@@ -71,8 +80,7 @@ pub(super) fn actuator_for(r: &ActuatorRef, drive: &Drive, at: &str, described: 
 
 /// The safety factor and supply voltage (default the paper's 6 V), checked
 /// under `at`.
-pub(super) fn settings(safety_factor: f64, supply_v: Option<f64>, at: &str) -> Result<(f64, f64), Problem> {
-    let supply_v = supply_v.unwrap_or(PAPER_SUPPLY_V);
+pub(super) fn settings(safety_factor: f64, supply_v: f64, at: &str) -> Result<(f64, f64), Problem> {
     Ok((check_settings(safety_factor, Some(supply_v), at)?, supply_v))
 }
 

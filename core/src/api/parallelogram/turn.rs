@@ -4,13 +4,14 @@
 use super::super::drives::ActuatorRef;
 use super::super::drives::DriveType;
 use super::super::json;
+use super::super::limits::FRICTION;
 use super::super::model::SideName;
 use super::super::problem::Problem;
 use super::super::sizing::SizingResponse;
 use super::super::{Ctx, Warning};
-use super::common::{MethodName, ParallelogramModelIn, positive_mu, problem, resolve_model};
+use super::common::{MethodName, ParallelogramModelIn, problem, resolve_model};
 use super::configuration::{ConfigurationResponse, configuration_out, contact_of};
-use super::sizing::{SeriesColumn, actuator_for, direct_drive, settings, size_series};
+use super::sizing::{PAPER_PAD_SERVO, SeriesColumn, actuator_for, direct_drive, paper_supply_v, settings, size_series};
 use crate::parallelogram::Quantity;
 use crate::parallelogram::turn::{TurnParams, TurnProfile, YawInertiaSource, turn};
 use serde::{Deserialize, Serialize};
@@ -55,58 +56,119 @@ pub struct ParallelogramTurnRequest {
     #[serde(default)]
     pub model: Option<ParallelogramModelIn>,
     /// The standing foot whose pad turns; default `right` (the paper's).
-    #[serde(default)]
-    pub stance: Option<SideName>,
+    #[serde(default = "turn_stance")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_stance))]
+    pub stance: SideName,
     /// The turn (rad), > 0 to the left, 0 < |angle| ≤ π; default π/6.
-    #[serde(default)]
-    pub angle_rad: Option<f64>,
+    #[serde(default = "turn_angle_rad")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_angle_rad))]
+    pub angle_rad: f64,
     /// Its duration (s), ≥ 0.001; default 2.
-    #[serde(default)]
-    pub duration_s: Option<f64>,
+    #[serde(default = "turn_duration_s")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_duration_s))]
+    pub duration_s: f64,
     /// The profile; default quintic.
     #[serde(default)]
     pub profile: Option<TurnProfileIn>,
     /// Sample period (s), in (0, 1], at most 100,000 samples; default 0.01.
-    #[serde(default)]
-    pub dt_s: Option<f64>,
+    #[serde(default = "turn_dt_s")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_dt_s))]
+    pub dt_s: f64,
     /// The base above the stance sole's plane (m); default 0.09.
-    #[serde(default)]
-    pub base_height_m: Option<f64>,
+    #[serde(default = "turn_base_height_m")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_base_height_m))]
+    pub base_height_m: f64,
     /// The other foot's lift (m), ≥ 0; default 0.02.
-    #[serde(default)]
-    pub lift_m: Option<f64>,
+    #[serde(default = "turn_lift_m")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_lift_m))]
+    pub lift_m: f64,
     /// The slope (rad), > 0 uphill; default 0.
-    #[serde(default)]
-    pub slope_rad: Option<f64>,
+    #[serde(default = "turn_slope_rad")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_slope_rad))]
+    pub slope_rad: f64,
     /// How the stance pose is solved; default `two_pass`.
-    #[serde(default)]
-    pub method: Option<MethodName>,
+    #[serde(default = "turn_method")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_method))]
+    pub method: MethodName,
     /// The lateral distance between the sole centres (m); default 0.06 (ours: the paper gives none).
-    #[serde(default)]
-    pub track_m: Option<f64>,
+    #[serde(default = "turn_track_m")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_track_m))]
+    pub track_m: f64,
     /// Each sole's width (m), for the feet's own yaw inertia; default 0.08.
-    #[serde(default)]
-    pub sole_width_m: Option<f64>,
+    #[serde(default = "turn_sole_width_m")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_sole_width_m))]
+    pub sole_width_m: f64,
     /// The pad's radius (m), for its grip; default 0.02.
-    #[serde(default)]
-    pub pad_radius_m: Option<f64>,
+    #[serde(default = "turn_pad_radius_m")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_pad_radius_m))]
+    pub pad_radius_m: f64,
     /// μ between pad and ground, in (0, 10]; default 0.8 (Virgala et al. 2022 §7.2).
-    #[serde(default)]
-    pub friction_coefficient: Option<f64>,
+    #[serde(default = "turn_friction_coefficient")]
+    #[cfg_attr(feature = "openapi", schema(default = turn_friction_coefficient))]
+    pub friction_coefficient: f64,
     /// A yaw inertia about the pad axis (kg·m²) to use instead of the computed lower bound (a CAD value).
     #[serde(default)]
     pub yaw_inertia_kg_m2: Option<f64>,
     /// The pad servo: a catalogue id or inline; default `hitec_hs82mg` (the paper's).
     #[serde(default)]
+    #[cfg_attr(feature = "openapi", schema(default = json!(PAPER_PAD_SERVO)))]
     pub actuator: Option<ActuatorRef>,
     /// Multiplies every demand (≥ 1).
     #[serde(default = "super::super::sizing::default_safety_factor")]
     #[cfg_attr(feature = "openapi", schema(default = super::super::sizing::default_safety_factor, minimum = 1.0))]
     pub safety_factor: f64,
-    /// Supply voltage (V), default 6.
-    #[serde(default)]
-    #[cfg_attr(feature = "openapi", schema(exclusive_minimum = 0.0))]
-    pub supply_v: Option<f64>,
+    /// Supply voltage (V), > 0; default 6.
+    #[serde(default = "paper_supply_v")]
+    #[cfg_attr(feature = "openapi", schema(default = paper_supply_v, exclusive_minimum = 0.0))]
+    pub supply_v: f64,
+}
+
+fn turn_stance() -> SideName {
+    TurnParams::paper().stance.into()
+}
+
+fn turn_angle_rad() -> f64 {
+    TurnParams::paper().angle
+}
+
+fn turn_duration_s() -> f64 {
+    TurnParams::paper().duration
+}
+
+fn turn_dt_s() -> f64 {
+    TurnParams::paper().dt
+}
+
+fn turn_base_height_m() -> f64 {
+    TurnParams::paper().base_height
+}
+
+fn turn_lift_m() -> f64 {
+    TurnParams::paper().lift
+}
+
+fn turn_slope_rad() -> f64 {
+    TurnParams::paper().slope
+}
+
+fn turn_method() -> MethodName {
+    TurnParams::paper().method.into()
+}
+
+fn turn_track_m() -> f64 {
+    TurnParams::paper().track
+}
+
+fn turn_sole_width_m() -> f64 {
+    TurnParams::paper().sole_width
+}
+
+fn turn_pad_radius_m() -> f64 {
+    TurnParams::paper().pad_radius
+}
+
+fn turn_friction_coefficient() -> f64 {
+    TurnParams::paper().friction_coefficient
 }
 
 /// Where a turn's yaw inertia comes from.
@@ -202,28 +264,27 @@ fn turn_pointer(q: Quantity) -> Option<&'static str> {
 /// Turns the robot on its pad and sizes the pad servo.
 pub fn parallelogram_turn(req: ParallelogramTurnRequest, ctx: &Ctx) -> Result<ParallelogramTurnResponse, Problem> {
     let model = resolve_model(&req.model)?;
-    let d = TurnParams::paper();
     let params = TurnParams {
-        stance: req.stance.map_or(d.stance, Into::into),
-        angle: req.angle_rad.unwrap_or(d.angle),
-        duration: req.duration_s.unwrap_or(d.duration),
+        stance: req.stance.into(),
+        angle: req.angle_rad,
+        duration: req.duration_s,
         profile: match req.profile {
             None | Some(TurnProfileIn::Quintic) => TurnProfile::Quintic,
             Some(TurnProfileIn::Trapezoid { ramp_s }) => TurnProfile::Trapezoid { ramp: ramp_s },
         },
-        dt: req.dt_s.unwrap_or(d.dt),
-        base_height: req.base_height_m.unwrap_or(d.base_height),
-        lift: req.lift_m.unwrap_or(d.lift),
-        slope: req.slope_rad.unwrap_or(d.slope),
-        method: req.method.map_or(d.method, Into::into),
-        track: req.track_m.unwrap_or(d.track),
-        sole_width: req.sole_width_m.unwrap_or(d.sole_width),
-        pad_radius: req.pad_radius_m.unwrap_or(d.pad_radius),
-        friction_coefficient: req.friction_coefficient.unwrap_or(d.friction_coefficient),
+        dt: req.dt_s,
+        base_height: req.base_height_m,
+        lift: req.lift_m,
+        slope: req.slope_rad,
+        method: req.method.into(),
+        track: req.track_m,
+        sole_width: req.sole_width_m,
+        pad_radius: req.pad_radius_m,
+        friction_coefficient: req.friction_coefficient,
         yaw_inertia: req.yaw_inertia_kg_m2,
     };
     super::super::limits::SAMPLE_PERIOD.check("/dt_s", params.dt)?;
-    positive_mu(Some(params.friction_coefficient), "/friction_coefficient")?;
+    FRICTION.check("/friction_coefficient", params.friction_coefficient)?;
     let t = turn(&model, &params, ctx.cancel).map_err(|e| problem(e, &turn_pointer))?;
     let s = &t.samples;
     let torque: Vec<f64> = s.iter().map(|x| x.torque).collect();
@@ -231,7 +292,7 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest, ctx: &Ctx) -> Result<Pa
     let angle: Vec<f64> = s.iter().map(|x| x.psi).collect();
     let dt = params.dt.min(params.duration);
     let settings = settings(req.safety_factor, req.supply_v, "")?;
-    let actuator = req.actuator.clone().unwrap_or_else(|| ActuatorRef::Id("hitec_hs82mg".into()));
+    let actuator = req.actuator.clone().unwrap_or_else(|| ActuatorRef::Id(PAPER_PAD_SERVO.into()));
     let direct = direct_drive().map_err(|e| Problem::invalid("/actuator", e.to_string()))?;
     let actuator = actuator_for(&actuator, &direct, "/actuator", "/joints/0/actuator")?;
     let sizing = size_series(
@@ -282,7 +343,7 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest, ctx: &Ctx) -> Result<Pa
         yaw_inertia_points_kg_m2: t.inertia.point_masses,
         yaw_inertia_soles_kg_m2: t.inertia.soles,
         cog_offset_m: t.inertia.cog_offset,
-        stance: configuration_out(&model, &t.stance, req.method.unwrap_or_default(), contact),
+        stance: configuration_out(&model, &t.stance, req.method, contact),
         peak_torque_nm: t.peak_torque,
         peak_torque_t_s: t.peak_torque_time,
         peak_inertial_torque_nm: t.peak_inertial_torque,
