@@ -1,5 +1,6 @@
 // Writes src/spec-defaults.ts: every `default` of the spec's schemas, by
-// schema and property (`SPEC_DEFAULTS.SizingRequest.safety_factor`), so
+// schema and property (`SPEC_DEFAULTS.SizingRequest.safety_factor`) and
+// the query parameters' by operation, so
 // that the page takes its defaults from the core, never restating them.
 // Run by `npm run gen:types`, beside openapi-typescript; the output is
 // generated, not committed.
@@ -10,6 +11,14 @@ const defaults = {};
 for (const [name, schema] of Object.entries(spec.components?.schemas ?? {})) {
   for (const [property, s] of Object.entries(schema.properties ?? {})) {
     if (s.default !== undefined) (defaults[name] ??= {})[property] = s.default;
+  }
+}
+// Query parameters, by operation (`SPEC_DEFAULTS.ft_zmp_csv.threshold_n`).
+for (const operations of Object.values(spec.paths ?? {})) {
+  for (const op of Object.values(operations)) {
+    for (const p of op?.parameters ?? []) {
+      if (p.schema?.default !== undefined) (defaults[op.operationId] ??= {})[p.name] = p.schema.default;
+    }
   }
 }
 const out = new URL("../src/spec-defaults.ts", import.meta.url);

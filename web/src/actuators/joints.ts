@@ -12,7 +12,8 @@ import { CustomForm } from "./custom";
 import { type DriveType, FORREST_KNEE_MOTOR, fitsDrive } from "./state";
 import { html } from "../shared/dom";
 import type { EffortUnits } from "../shared/format";
-import { numberField, readNumber } from "../shared/fields";
+import { numberField, readNumber, shownDefault } from "../shared/fields";
+import { SPEC_DEFAULTS } from "../spec-defaults";
 import type { ActuatorRef, ActuatorSpec, DriveSpec, FieldError, JointSizingIn, JointType } from "../shared/schema";
 
 type Problems = FieldError[];
@@ -71,7 +72,7 @@ function driveFields(type: DriveType, joint: JointType | undefined): { label: st
         { label: "η back-driven", unit: "plain", pointer: "/drive/efficiency/backward", title: "Back-driven efficiency in (0, 1]; give both or neither (lossless).", placeholder: "1" },
       ];
     case "linear_link": {
-      const stroke = { label: "Stroke", unit: "mm" as const, pointer: "/drive/stroke_m", title: "The actuator's stroke; default 100 mm (the L12-100).", placeholder: "100" };
+      const stroke = { label: "Stroke", unit: "mm" as const, pointer: "/drive/stroke_m", title: `The actuator's stroke; default ${shownDefault(SPEC_DEFAULTS.LinearLinkDrive.stroke_m, "mm")} mm (the L12-100).`, placeholder: shownDefault(SPEC_DEFAULTS.LinearLinkDrive.stroke_m, "mm") };
       if (joint === "prismatic") {
         return [stroke, { label: "Extension at q = 0", unit: "mm", pointer: "/drive/geometry/extension_at_zero_m", title: "The rod's extension when the joint is at zero.", initial: "0" }];
       }

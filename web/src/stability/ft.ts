@@ -11,7 +11,8 @@ import { LatestRequest, type Run } from "../shared/latest";
 import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf } from "../shared/errors";
 import { type InputUnit, fixed, mm } from "../shared/format";
-import { numberField, readNumber } from "../shared/fields";
+import { numberField, readNumber, shownDefault } from "../shared/fields";
+import { SPEC_DEFAULTS } from "../spec-defaults";
 import { SIDE_COLOR, soleAt } from "../gait/plan";
 import { fitPlane } from "../gait/plane";
 import { type Frame, clippedScene, drawGrid, niceStep, polygonPath, polyline } from "../shared/svg-frame";
@@ -32,18 +33,21 @@ interface FieldSpec {
   title: string;
 }
 
+/** The core's defaults of the query parameters. */
+const QUERY = SPEC_DEFAULTS.ft_zmp_csv;
+
 /** The set-up: the query parameters, in display units. */
 const SETUP: readonly FieldSpec[] = [
-  { key: "sensor_height_m", label: "Sensor height", unit: "mm", step: 1, value: "40", placeholder: "0", title: "Both sensors' height above their sole (sensor axes parallel to the sole)." },
-  { key: "threshold_n", label: "Contact threshold", unit: "newton", step: 1, value: "", placeholder: "1", title: "Least normal force of a loaded foot; below it the foot has no CoP." },
-  { key: "left_x_m", label: "Left sole x", unit: "mm", step: 5, value: "0", placeholder: "0", title: "Left sole origin in the world (when the CSV has no left_x_m column)." },
-  { key: "left_y_m", label: "Left sole y", unit: "mm", step: 5, value: "100", placeholder: "0", title: "Left sole origin in the world." },
-  { key: "right_x_m", label: "Right sole x", unit: "mm", step: 5, value: "0", placeholder: "0", title: "Right sole origin in the world." },
-  { key: "right_y_m", label: "Right sole y", unit: "mm", step: 5, value: "-100", placeholder: "0", title: "Right sole origin in the world." },
-  { key: "left_yaw_rad", label: "Left sole yaw", unit: "deg", step: 1, value: "0", placeholder: "0", title: "Left sole heading about z." },
-  { key: "right_yaw_rad", label: "Right sole yaw", unit: "deg", step: 1, value: "0", placeholder: "0", title: "Right sole heading about z." },
+  { key: "sensor_height_m", label: "Sensor height", unit: "mm", step: 1, value: "40", placeholder: shownDefault(QUERY.sensor_height_m, "mm"), title: "Both sensors' height above their sole (sensor axes parallel to the sole)." },
+  { key: "threshold_n", label: "Contact threshold", unit: "newton", step: 1, value: "", placeholder: shownDefault(QUERY.threshold_n, "newton"), title: "Least normal force of a loaded foot; below it the foot has no CoP." },
+  { key: "left_x_m", label: "Left sole x", unit: "mm", step: 5, value: "0", placeholder: shownDefault(QUERY.left_x_m, "mm"), title: "Left sole origin in the world (when the CSV has no left_x_m column)." },
+  { key: "left_y_m", label: "Left sole y", unit: "mm", step: 5, value: "100", placeholder: shownDefault(QUERY.left_y_m, "mm"), title: "Left sole origin in the world." },
+  { key: "right_x_m", label: "Right sole x", unit: "mm", step: 5, value: "0", placeholder: shownDefault(QUERY.right_x_m, "mm"), title: "Right sole origin in the world." },
+  { key: "right_y_m", label: "Right sole y", unit: "mm", step: 5, value: "-100", placeholder: shownDefault(QUERY.right_y_m, "mm"), title: "Right sole origin in the world." },
+  { key: "left_yaw_rad", label: "Left sole yaw", unit: "deg", step: 1, value: "0", placeholder: shownDefault(QUERY.left_yaw_rad, "deg"), title: "Left sole heading about z." },
+  { key: "right_yaw_rad", label: "Right sole yaw", unit: "deg", step: 1, value: "0", placeholder: shownDefault(QUERY.right_yaw_rad, "deg"), title: "Right sole heading about z." },
   { key: "mu", label: "Friction μ", unit: "plain", step: 0.05, value: "0.8", placeholder: "none", title: "Friction coefficient for the friction-cone check; empty: no check. Virgala et al. 2022 uses 0.8 (rubber on dry concrete)." },
-  { key: "dt_s", label: "Sample period", unit: "ms", step: 1, value: "", placeholder: "5", title: "Only for a CSV without a t_s column." },
+  { key: "dt_s", label: "Sample period", unit: "ms", step: 1, value: "", placeholder: shownDefault(QUERY.dt_s, "ms"), title: "Only for a CSV without a t_s column." },
 ];
 
 /** The drawn sole: a rectangle in the sole frame (mm), the CSV having no outline. */
