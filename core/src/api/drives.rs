@@ -376,34 +376,36 @@ fn drive_problem(at: &str, e: DriveError) -> Problem {
 }
 
 /// Where a drive parameter sits in [`DriveSpec`], relative to the drive;
-/// `None` for the inputs that are not part of a drive's description.
-fn spec_field(p: DriveParam) -> Option<&'static str> {
-    Some(match p {
-        DriveParam::Ratio => "ratio",
-        DriveParam::Efficiency => "efficiency",
-        DriveParam::MountingOffset => "mounting_offset_rad",
-        DriveParam::ScrewPitch => "screw_pitch_m",
-        DriveParam::SpringStiffness => "spring_stiffness_n_per_m",
-        DriveParam::SpringMaxForce => "spring_max_force_n",
-        DriveParam::ScrewLengthRange => "screw_length_range_m",
-        DriveParam::ThighPoint => "thigh_point_m",
-        DriveParam::CalfPoint => "calf_point_m",
-        DriveParam::Stroke => "stroke_m",
-        DriveParam::ExtensionAtZero => "geometry/extension_at_zero_m",
-        DriveParam::ParentPoint => "geometry/parent_point_m",
-        DriveParam::ChildPoint => "geometry/child_point_m",
-        DriveParam::RetractedLength => "geometry/retracted_length_m",
-        DriveParam::FootPoints => "foot_points_m",
-        DriveParam::SliderLines => "slider_lines_m",
-        DriveParam::RodLength => "rod_length_m",
-        DriveParam::DrumRadius => "drum_radius_m",
-        DriveParam::SliderTravel => "slider_travel_m",
+/// `None` for the inputs that are not part of a drive's description. The
+/// wire names are the domain's ([`DriveParam::name`]); a linear link's
+/// geometry is an object of its own.
+fn spec_field(p: DriveParam) -> Option<String> {
+    match p {
+        DriveParam::ExtensionAtZero
+        | DriveParam::ParentPoint
+        | DriveParam::ChildPoint
+        | DriveParam::RetractedLength => Some(format!("geometry/{}", p.name())),
+        DriveParam::Ratio
+        | DriveParam::Efficiency
+        | DriveParam::MountingOffset
+        | DriveParam::ScrewPitch
+        | DriveParam::SpringStiffness
+        | DriveParam::SpringMaxForce
+        | DriveParam::ScrewLengthRange
+        | DriveParam::ThighPoint
+        | DriveParam::CalfPoint
+        | DriveParam::Stroke
+        | DriveParam::FootPoints
+        | DriveParam::SliderLines
+        | DriveParam::RodLength
+        | DriveParam::DrumRadius
+        | DriveParam::SliderTravel => Some(p.name().to_string()),
         DriveParam::MotorTorque
         | DriveParam::MotorSpeed
         | DriveParam::MotorLimits
         | DriveParam::Samples
-        | DriveParam::ActuatorInertia => return None,
-    })
+        | DriveParam::ActuatorInertia => None,
+    }
 }
 
 impl DriveSpec {
