@@ -199,8 +199,9 @@ pub const MIN_RAMP_FRACTION: f64 = 1e-9;
 /// The largest track, sole width, pad radius, |base height| and lift
 /// accepted \[m\] (an overflow guard, far beyond any walking robot).
 pub const MAX_TURN_LENGTH_M: f64 = 1e3;
-/// The largest friction coefficient accepted (an overflow guard).
-pub const MAX_FRICTION_COEFFICIENT: f64 = 1e3;
+/// The largest friction coefficient the turn takes (an overflow guard; the
+/// API caps requests at its own `MAX_FRICTION_COEFFICIENT`, 10, first).
+pub const FRICTION_COEFFICIENT_GUARD: f64 = 1e3;
 /// The largest given yaw inertia accepted \[kg·m²\] (an overflow guard).
 pub const MAX_YAW_INERTIA_KG_M2: f64 = 1e6;
 
@@ -318,7 +319,7 @@ pub struct TurnParams {
     /// The rotating pad's radius R \[m\], 0 < R ≤ [`MAX_TURN_LENGTH_M`]
     /// (ours: the paper gives none).
     pub pad_radius: f64,
-    /// μ between pad and ground, 0 < μ ≤ [`MAX_FRICTION_COEFFICIENT`].
+    /// μ between pad and ground, 0 < μ ≤ [`FRICTION_COEFFICIENT_GUARD`].
     pub friction_coefficient: f64,
     /// A yaw inertia about the pad axis to use instead of the computed
     /// lower bound \[kg·m²\] (e.g. from CAD), 0 < I ≤
@@ -393,8 +394,8 @@ impl TurnParams {
         checked(self.track, Quantity::Track, positive, within)?;
         checked(self.sole_width, Quantity::SoleWidth, positive, within)?;
         checked(self.pad_radius, Quantity::PadRadius, positive, within)?;
-        let mu = [0.0, MAX_FRICTION_COEFFICIENT];
-        checked(self.friction_coefficient, Quantity::Friction, mu, |m| m > 0.0 && m <= MAX_FRICTION_COEFFICIENT)?;
+        let mu = [0.0, FRICTION_COEFFICIENT_GUARD];
+        checked(self.friction_coefficient, Quantity::Friction, mu, |m| m > 0.0 && m <= FRICTION_COEFFICIENT_GUARD)?;
         if let Some(i) = self.yaw_inertia {
             let range = [0.0, MAX_YAW_INERTIA_KG_M2];
             checked(i, Quantity::YawInertia, range, |i| i > 0.0 && i <= MAX_YAW_INERTIA_KG_M2)?;
