@@ -8,7 +8,7 @@ use super::memory::Work;
 use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
 use super::validate::{Bound, finite, finite_points};
-use super::{Ctx, Warning};
+use super::{Ctx, Warning, WarningCode};
 use crate::kinematics::{center_of_mass, forward_kinematics};
 use crate::model::{Data, Side};
 use crate::stability::friction::RUBBER_ON_DRY_CONCRETE;
@@ -243,7 +243,7 @@ fn pose_support(p: &PoseIn, warnings: &mut Vec<Warning>) -> Result<(Point3<f64>,
         let z = data.frame_placement(&model, foot.sole_frame).translation.z;
         if z.abs() > 1e-3 {
             warnings.push(Warning::general(
-                "sole_off_slope",
+                WarningCode::SoleOffSlope,
                 format!(
                     "the {} sole is {z:.4} m from the slope plane; the support polygon is its projection",
                     foot.side.name()

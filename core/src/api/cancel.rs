@@ -30,7 +30,7 @@ mod tests {
     #[test]
     fn cancelled_is_a_solve_timeout() {
         let p = Problem::from(Cancelled);
-        assert_eq!((p.status, p.code.as_str()), (503, "solve_timeout"));
+        assert_eq!((p.status, p.code), (503, ProblemKind::SolveTimeout));
     }
 
     type Op = fn(&[u8], &Ctx) -> Reply;
@@ -194,7 +194,7 @@ mod tests {
             let r = op(&body(&large), &ctx);
             assert_eq!(r.status, 503, "{name}: {}", &r.body[..r.body.len().min(400)]);
             let p: Problem = serde_json::from_str(&r.body).unwrap();
-            assert_eq!(p.code, "solve_timeout", "{name}");
+            assert_eq!(p.code, ProblemKind::SolveTimeout, "{name}");
         }
     }
 

@@ -10,7 +10,7 @@ use super::memory::Work;
 use super::model::{Origin, RobotRef};
 use super::problem::{Problem, ProblemKind};
 use super::validate::{finite, finite_points};
-use super::{Ctx, Warning};
+use super::{Ctx, Warning, WarningCode};
 use crate::gait::joints::{ComIkSettings, initial_base};
 use crate::kinematics::com_ik::{ComIk, ComIkError, ComIkTarget};
 use crate::model::Side;
@@ -150,7 +150,7 @@ pub fn com_ik(req: ComIkRequest, ctx: &Ctx) -> Result<ComIkResponse, Problem> {
         for side in Side::BOTH {
             for v in solved.leg(side).violations.iter() {
                 warnings.push(Warning::at(
-                    "joint_outside_limits",
+                    WarningCode::JointOutsideLimits,
                     format!("/com_m/{k}"),
                     format!("{} = {:.4} is outside its limits", model.joints()[v.joint].name, v.value),
                 ));

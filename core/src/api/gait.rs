@@ -11,7 +11,7 @@ use super::model::{RobotRef, SideName};
 use super::problem::{Problem, ProblemKind};
 use super::units::Unit;
 use super::validate::Bound;
-use super::{Ctx, Warning};
+use super::{Ctx, Warning, WarningCode};
 use crate::gait::extended_capture_point::EcpParams;
 use crate::gait::footsteps::{FootPlacement, FootstepPlan, Step, WalkParameters};
 use crate::gait::joints::{ComIkSettings, JointTrajectory, JointTrajectoryError, joint_trajectory};
@@ -1068,7 +1068,7 @@ fn response(
     let mut warnings = Vec::new();
     if d.time_outside > 0.0 {
         warnings.push(Warning::general(
-            "zmp_outside_support",
+            WarningCode::ZmpOutsideSupport,
             format!(
                 "the implied ZMP leaves the support polygon for {:.3} s (worst {:.4} m outside at t = {:.3} s)",
                 d.time_outside,
@@ -1081,7 +1081,7 @@ fn response(
         for (k, v) in &traj.limit_violations {
             let j = &model.joints()[v.joint];
             warnings.push(Warning::general(
-                "joint_outside_limits",
+                WarningCode::JointOutsideLimits,
                 format!(
                     "{} = {:.4} at t = {:.3} s is outside its limits [{}, {}] (first time)",
                     j.name,

@@ -1164,7 +1164,7 @@ mod tests {
     #[test]
     fn malformed_json_is_a_400_with_the_position() {
         let p = problem("{\"links\": [");
-        assert_eq!((p.status, p.code.as_str()), (400, "malformed_json"));
+        assert_eq!((p.status, p.code), (400, ProblemKind::MalformedJson));
         assert!(p.detail.contains("line 1"), "{}", p.detail);
         assert_eq!(problem(r#"{"links": []} trailing"#).status, 400);
     }
@@ -1294,6 +1294,6 @@ mod tests {
         assert_eq!(r.status, 422);
         let p: Problem = serde_json::from_str(&r.body).unwrap();
         assert_eq!(p.errors[0].pointer, "/links/1/mass_kg");
-        assert_eq!(p.code, "numerical_failure");
+        assert_eq!(p.code, ProblemKind::NumericalFailure);
     }
 }

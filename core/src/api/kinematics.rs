@@ -4,7 +4,7 @@
 use super::model::{Origin, RobotRef, SideName};
 use super::problem::{Problem, pointer_token};
 use super::validate::{FINITE, finite};
-use super::{Ctx, Warning};
+use super::{Ctx, Warning, WarningCode};
 use crate::kinematics::{center_of_mass, com_jacobian, forward_kinematics as fk};
 use crate::model::{Data, Model, Side};
 use crate::stability::support_polygon::SupportPolygon;
@@ -187,7 +187,7 @@ pub(crate) fn joint_vector(
         let above = limits.upper.is_some_and(|hi| value > hi);
         if below || above {
             warnings.push(Warning::at(
-                "joint_outside_limits",
+                WarningCode::JointOutsideLimits,
                 &at,
                 format!(
                     "{name} = {value} is outside its limits [{}, {}]",

@@ -84,7 +84,7 @@ use serde::{Deserialize, Serialize};
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
 pub struct Warning {
     /// Stable snake_case identifier.
-    pub code: String,
+    pub code: WarningCode,
     /// What was noticed, in a sentence.
     pub message: String,
     /// JSON pointer to the request field concerned, if any.
@@ -94,14 +94,39 @@ pub struct Warning {
 
 impl Warning {
     /// A warning about the field at `pointer`.
-    pub fn at(code: &str, pointer: impl Into<String>, message: impl Into<String>) -> Warning {
-        Warning { code: code.into(), message: message.into(), pointer: Some(pointer.into()) }
+    pub fn at(code: WarningCode, pointer: impl Into<String>, message: impl Into<String>) -> Warning {
+        Warning { code, message: message.into(), pointer: Some(pointer.into()) }
     }
 
     /// A warning about no particular field.
-    pub fn general(code: &str, message: impl Into<String>) -> Warning {
-        Warning { code: code.into(), message: message.into(), pointer: None }
+    pub fn general(code: WarningCode, message: impl Into<String>) -> Warning {
+        Warning { code, message: message.into(), pointer: None }
     }
+}
+
+/// What a warning is about.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum WarningCode {
+    /// A joint position outside the joint's limits.
+    JointOutsideLimits,
+    /// The ZMP outside the support polygon.
+    ZmpOutsideSupport,
+    /// Something in the URDF was read with an assumption or left out.
+    UrdfImport,
+    /// Samples whose contact wrenches cannot be realised (friction, pull).
+    UnrealisableSamples,
+    /// The feet need more friction than given.
+    FeetSlip,
+    /// No rating of an actuator at the requested supply voltage.
+    NoRatingAtSupplyVoltage,
+    /// The parallelogram's sole is off the slope plane.
+    SoleOffSlope,
+    /// The parallelogram's pad slips while it turns.
+    PadSlips,
+    /// The turn's yaw inertia is the computed lower bound.
+    YawInertiaLowerBound,
 }
 
 /// Where wall-clock time comes from: core reads no clock itself

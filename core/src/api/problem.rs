@@ -36,14 +36,17 @@ pub struct Problem {
     /// What happened in this case, in a sentence.
     pub detail: String,
     /// Stable snake_case identifier of the problem type, for programs.
-    pub code: String,
+    pub code: ProblemKind,
     /// The offending fields, for validation problems; may be empty.
     #[serde(default)]
     pub errors: Vec<FieldError>,
 }
 
-/// The problem types the API returns, with their status and title.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// The problem types the API returns, with their status and title; on
+/// the wire, a problem's `code`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
 pub enum ProblemKind {
     /// 400: the body is not JSON.
     MalformedJson,
@@ -70,6 +73,7 @@ pub enum ProblemKind {
     /// 503: the solve exceeded the server's time limit.
     SolveTimeout,
     /// 500: a bug in gaitlab.
+    #[serde(rename = "internal_error")]
     Internal,
     /// 400: the HTTP request itself is broken (a path that is not UTF-8, a bad header).
     BadRequest,
@@ -117,7 +121,7 @@ impl Problem {
             title: title.into(),
             status,
             detail: detail.into(),
-            code: code.into(),
+            code: kind,
             errors: Vec::new(),
         }
     }
@@ -148,4 +152,43 @@ impl Problem {
 /// Escapes one JSON-pointer reference token (RFC 6901: `~` → `~0`, `/` → `~1`).
 pub fn pointer_token(token: &str) -> String {
     token.replace('~', "~0").replace('/', "~1")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_kind_is_its_code_on_the_wire() {
+        use ProblemKind::*;
+        let all = [
+            MalformedJson,
+            NotFound,
+            MethodNotAllowed,
+            PayloadTooLarge,
+            UnsupportedMediaType,
+            InvalidRequest,
+            InvalidModel,
+            InvalidUrdf,
+            NumericalFailure,
+            Infeasible,
+            Overloaded,
+            SolveTimeout,
+            Internal,
+            BadRequest,
+            RequestTimeout,
+            UriTooLong,
+            HeadersTooLarge,
+        ];
+        for kind in all {
+            let p = Problem::new(kind, "x");
+            let wire = serde_json::to_value(&p).unwrap_or_default();
+            assert_eq!(
+                wire["type"],
+                format!("urn:gaitlab:problem:{}", wire["code"].as_str().unwrap_or("?")),
+                "{kind:?}"
+            );
+            assert_eq!(serde_json::from_value::<Problem>(wire).ok(), Some(p), "{kind:?}");
+        }
+    }
 }

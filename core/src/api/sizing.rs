@@ -23,7 +23,7 @@ use super::motion::{JointTrajectoryIn, resolve_motion};
 use super::problem::Problem;
 use super::units::Unit;
 use super::validate::{Bound, finite};
-use super::{Ctx, Warning};
+use super::{Ctx, Warning, WarningCode};
 use crate::actuation::EffortKind;
 use crate::actuation::catalog::ActuatorKind;
 use crate::actuation::group_sizing::{
@@ -554,7 +554,7 @@ pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
             {
                 let used = a.rating_for(Some(v)).and_then(|x| x.supply_v);
                 warnings.push(Warning::at(
-                    "no_rating_at_supply_voltage",
+                    WarningCode::NoRatingAtSupplyVoltage,
                     format!("/joints/{i}/actuator"),
                     format!(
                         "{} has no rating at {v} V; its {} rating was used",
@@ -567,7 +567,7 @@ pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
     }
     if !r.unrealisable.is_empty() {
         warnings.push(Warning::general(
-            "unrealisable_samples",
+            WarningCode::UnrealisableSamples,
             format!(
                 "the feet cannot carry the motion as planned on {} of {n} samples; the torques there are what the plan would need",
                 r.unrealisable.len()
@@ -899,7 +899,7 @@ mod tests {
         .unwrap();
         let g = &r.joints[0];
         assert_eq!(g.actuator.as_ref().unwrap().rating_supply_v, Some(6.0));
-        assert_eq!(r.warnings[0].code, "no_rating_at_supply_voltage");
+        assert_eq!(r.warnings[0].code, super::super::WarningCode::NoRatingAtSupplyVoltage);
         assert!(r.warnings[0].message.contains("6 V"), "{}", r.warnings[0].message);
         assert_eq!(check(g, CheckName::Speed).margin, None);
         assert!((check(g, CheckName::Peak).margin.unwrap() - 0.9414384 / 0.3).abs() < 1e-12);

@@ -6,7 +6,7 @@ use super::limits::{
 };
 use super::model::{Origin, RobotModel, SideName, model_problem};
 use super::problem::{Problem, ProblemKind};
-use super::{Ctx, Warning};
+use super::{Ctx, Warning, WarningCode};
 use crate::model::ModelItem;
 use crate::model::urdf::{UrdfCaps, UrdfError, UrdfFoot, import};
 use nalgebra::Point2;
@@ -106,7 +106,7 @@ pub fn import_urdf(req: UrdfImportRequest, _ctx: &Ctx) -> Result<UrdfImportRespo
     let (model, warnings) = import(&req.urdf, &feet, req.name.as_deref(), &URDF_CAPS).map_err(urdf_problem)?;
     Ok(UrdfImportResponse {
         model: RobotModel::from_model(&model),
-        warnings: warnings.into_iter().map(|m| Warning::general("urdf_import", m)).collect(),
+        warnings: warnings.into_iter().map(|m| Warning::general(WarningCode::UrdfImport, m)).collect(),
     })
 }
 

@@ -20,7 +20,10 @@ export type FootPose = Schemas["FootPose"];
 export type UrdfImportRequest = Schemas["UrdfImportRequest"];
 export type UrdfImportResponse = Schemas["UrdfImportResponse"];
 export type Warning = Schemas["Warning"];
-export type Problem = Schemas["Problem"];
+/** The page's own failures (not the core's): a worker that stopped, a WASM trap, a page bug. */
+export type PageProblemCode = "worker_failure" | "wasm_failure" | "page_failure";
+/** A problem: the core's (its `code` one of the spec's), or one the page makes up for its own failures. */
+export type Problem = Omit<Schemas["Problem"], "code"> & { code: Schemas["Problem"]["code"] | PageProblemCode };
 export type FieldError = Schemas["FieldError"];
 export type GaitPlanRequest = Schemas["GaitPlanRequest"];
 export type GaitPlanResponse = Schemas["GaitPlanResponse"];

@@ -1,6 +1,7 @@
 //! `POST /v1/parallelogram/gait`: Fig. 10's static gait with its actuator
 //! loads, sized against the ankle servos and the linear actuators.
 
+use super::super::WarningCode;
 use super::super::drives::ActuatorRef;
 use super::super::drives::DriveType;
 use super::super::limits::FRICTION;
@@ -533,7 +534,7 @@ pub fn parallelogram_gait(req: ParallelogramGaitRequest, ctx: &Ctx) -> Result<Pa
     let mut warnings = Vec::new();
     if g.max_friction_needed > mu {
         warnings.push(Warning::at(
-            "feet_slip",
+            WarningCode::FeetSlip,
             "/friction_coefficient",
             format!(
                 "the feet need μ = {:.3} at the worst sample, more than the {mu} given: they would slip",

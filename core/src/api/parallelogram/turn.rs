@@ -1,6 +1,7 @@
 //! `POST /v1/parallelogram/turn`: the turn on the rotating foot pad
 //! (Virgala et al. 2022 §7.1), its pad servo sized.
 
+use super::super::WarningCode;
 use super::super::drives::ActuatorRef;
 use super::super::drives::DriveType;
 use super::super::json;
@@ -313,7 +314,7 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest, ctx: &Ctx) -> Result<Pa
     let mut warnings = Vec::new();
     if t.slips {
         warnings.push(Warning::at(
-            "pad_slips",
+            WarningCode::PadSlips,
             "/pad_radius_m",
             format!(
                 "the turn needs {:.1} N·mm, more than the {:.1} N·mm the pad's grip transmits: it would spin on the ground",
@@ -324,7 +325,7 @@ pub fn parallelogram_turn(req: ParallelogramTurnRequest, ctx: &Ctx) -> Result<Pa
     }
     if t.yaw_inertia_source == YawInertiaSource::Computed {
         warnings.push(Warning::general(
-            "yaw_inertia_lower_bound",
+            WarningCode::YawInertiaLowerBound,
             "the yaw inertia is computed from the parts as point masses and the soles as plates: a lower bound; give yaw_inertia_kg_m2 from CAD for the real value",
         ));
     }
