@@ -72,14 +72,9 @@ fn robots() -> Vec<Robot> {
 const STILL_REJECTED: &[(&str, &str)] = &[
     ("talos_full_v2", "mimic"),
     ("talos_full_v2_box", "mimic"),
-    ("talos_reduced", "mimic"),
-    ("talos_reduced_box", "mimic"),
-    ("talos_reduced_corrected", "mimic"),
     ("romeo", "mimic"),
     ("romeo_small", "triangle inequality"),
-    ("icub", "filename"),
-    ("icub_reduced", "filename"),
-    ("romeo_laas_small", "filename"),
+    ("romeo_laas_small", "semi-definite"),
     ("alex_psyonic_hands", "mimic"),
 ];
 

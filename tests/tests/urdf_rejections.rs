@@ -19,7 +19,7 @@ fn feet() -> Value {
 const INERTIAL: &str = "<inertial><mass value=\"1\"/><inertia ixx=\"0.01\" iyy=\"0.01\" izz=\"0.01\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial>";
 
 /// The finding's crasher: 28 KB, 4,000 nested elements inside `<robot>`
-/// (urdf-rs overflowed the stack on it).
+/// (the URDF parser of the time overflowed the stack on it).
 fn deep() -> String {
     format!("<robot name=\"t\"><link name=\"a\"/>{}{}</robot>", "<x>".repeat(4000), "</x>".repeat(4000))
 }

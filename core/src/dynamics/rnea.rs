@@ -586,7 +586,7 @@ mod tests {
     const BIPED12_URDF: &str = include_str!("../../../tests/data/biped12.urdf");
 
     /// The same comparison on `tests/data/biped12.urdf`, read by our URDF
-    /// import (urdf-rs, fixed joints merged into their parents, the IMU's
+    /// import (fixed joints merged into their parents, the IMU's
     /// mass lumped into the pelvis with a product of inertia) and by
     /// Pinocchio's own URDF parser: RNEA and the import checked together.
     /// Same tolerance.

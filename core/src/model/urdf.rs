@@ -1,4 +1,4 @@
-//! URDF import: URDF text → [`Model`], parsed with `urdf-rs`.
+//! URDF import: URDF text → [`Model`], read with `roxmltree`.
 //!
 //! - The URDF root link becomes the floating base. A massless root whose
 //!   only joint is `floating` (a `world` link) is dropped and its child
@@ -9,34 +9,39 @@
 //! - `fixed` joints are merged: the child's mass, centre of mass and
 //!   inertia are lumped into the moving link it hangs from
 //!   ([`MassProperties::lumped_with`]), and the child's name stays as a
-//!   named frame, so feet and sensors on merged links keep working.
-//! - `floating` (below the root), `planar`, `spherical` and `<mimic>`
-//!   joints are rejected, naming the joint. Geometry is ignored except a
-//!   foot link's `<collision><box>`, which gives the sole when the request
-//!   gives none; mesh files are never opened.
+//!   named frame, so feet and sensors on merged links keep working. A
+//!   `<mimic>` on a fixed joint moves nothing and is ignored with a warning.
+//! - `floating` (below the root) and `planar` joints and `<mimic>` on a
+//!   moving joint are rejected, naming the joint and its line.
+//! - `<origin xyz rpy>`: the rpy is used as written, composed as the URDF
+//!   specification defines it, `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
 //! - The URDF `<inertial><origin rpy>` rotates the inertia tensor into the
 //!   link frame: `I_link = R I Rᵀ`.
+//! - Only what the model uses is read: `<link>` names and `<inertial>`,
+//!   and `<joint>`s. Visuals, collisions, materials, transmissions and
+//!   simulator tags are never read (so an odd `<texture/>` or a mesh
+//!   cannot fail an import), except a foot link's first
+//!   `<collision><box>`, which gives the sole when the request gives none;
+//!   mesh files are never opened.
 //!
 //! Feet are named by the caller (no frame names are guessed).
 //!
-//! Size caps first: before any parser that recurses (roxmltree, then
-//! urdf-rs's RustyXML and serde-xml-rs) sees the text, a streaming
-//! `quick-xml` pass ([`scan`], one loop, no recursion) checks that the
-//! root element is `<robot>`, that there is no DTD, and the nesting depth,
-//! element count and `<link>`/`<joint>` counts against the caller's
-//! [`UrdfCaps`] (the API's values live in `api/limits.rs`) — a few thousand
-//! nested elements used to overflow the stack. After the conversion the
-//! model's bodies, joints and frames are checked against the same caps'
-//! model sizes, the ones every other operation applies. Merged
+//! Size caps first: before the recursive parser (roxmltree) sees the
+//! text, a streaming `quick-xml` pass ([`scan`], one loop, no recursion)
+//! checks that the root element is `<robot>`, that there is no DTD, and
+//! the nesting depth, element count and `<link>`/`<joint>` counts against
+//! the caller's [`UrdfCaps`] (the API's values live in `api/limits.rs`) —
+//! a few thousand nested elements used to overflow the stack. After the
+//! conversion the model's bodies, joints and frames are checked against the
+//! same caps' model sizes, the ones every other operation applies. Merged
 //! links count as frames: 10,000 links on fixed joints would make few
 //! bodies but 10,000 frames, and are refused by the `<link>` count (and
 //! the element count) before parsing.
 //!
-//! Error positions: urdf-rs reports what is wrong but not where, so the
-//! text is first checked with `roxmltree` (XML syntax errors come with
-//! line and column), and when urdf-rs then fails, the numeric attributes
-//! are scanned for the first one that is not a number, naming its element
-//! and line.
+//! Errors name the line, the column and the element (`line 12 column 3:
+//! <joint name="l_knee">: …`): XML syntax errors come from roxmltree with
+//! their position, and every attribute is read by this module, which knows
+//! the element it reads.
 
 use super::inertia::MassProperties;
 use super::{
@@ -110,33 +115,31 @@ pub fn import(
     name: Option<&str>,
     caps: &UrdfCaps,
 ) -> Result<(Model, Vec<String>), UrdfError> {
-    let robot = parse(urdf, caps)?;
+    let doc = parse(urdf, caps)?;
+    let robot = read(&doc)?;
     let mut warnings = Vec::new();
 
-    let mut links: HashMap<&str, &urdf_rs::Link> = HashMap::new();
+    let mut links: HashMap<&str, &ULink> = HashMap::new();
     for l in &robot.links {
         if links.insert(l.name.as_str(), l).is_some() {
-            return Err(UrdfError::Parse(format!("<link name=\"{}\"> appears twice", l.name)));
+            return Err(parse_error(l.node, "a second <link> of this name"));
         }
     }
-    let mut children: HashMap<&str, Vec<&urdf_rs::Joint>> = HashMap::new();
+    let mut children: HashMap<&str, Vec<&UJoint>> = HashMap::new();
     let mut has_parent: HashMap<&str, &str> = HashMap::new();
     for j in &robot.joints {
-        for (role, link) in [("parent", &j.parent.link), ("child", &j.child.link)] {
+        for (role, link) in [("parent", &j.parent), ("child", &j.child)] {
             if !links.contains_key(link.as_str()) {
-                return Err(UrdfError::Parse(format!(
-                    "<joint name=\"{}\">: {role} link '{link}' is not a <link> of the robot",
-                    j.name
-                )));
+                return Err(parse_error(j.node, format!("{role} link '{link}' is not a <link> of the robot")));
             }
         }
-        if let Some(other) = has_parent.insert(j.child.link.as_str(), j.name.as_str()) {
-            return Err(UrdfError::Parse(format!(
-                "link '{}' is the child of both joint '{other}' and joint '{}'; URDF is a tree",
-                j.child.link, j.name
-            )));
+        if let Some(other) = has_parent.insert(j.child.as_str(), j.name.as_str()) {
+            return Err(parse_error(
+                j.node,
+                format!("link '{}' is already the child of joint '{other}'; URDF is a tree", j.child),
+            ));
         }
-        children.entry(j.parent.link.as_str()).or_default().push(j);
+        children.entry(j.parent.as_str()).or_default().push(j);
     }
     let roots: Vec<&str> =
         robot.links.iter().map(|l| l.name.as_str()).filter(|n| !has_parent.contains_key(n)).collect();
@@ -152,12 +155,12 @@ pub fn import(
         }
     };
     let base = match children.get(root).map(Vec::as_slice) {
-        Some([j]) if j.joint_type == urdf_rs::JointType::Floating && links[root].inertial.mass.value == 0.0 => {
+        Some([j]) if j.joint_type == UJointType::Floating && links[root].inertial.mass == 0.0 => {
             warnings.push(format!(
                 "root link '{root}' and its floating joint '{}' are dropped: gaitlab adds the floating base itself",
                 j.name
             ));
-            j.child.link.as_str()
+            j.child.as_str()
         }
         _ => root,
     };
@@ -169,23 +172,29 @@ pub fn import(
     let mut body_order: Vec<&str> = vec![base];
     let mut fixed_names = Vec::new();
     merged.insert(base, (base, Isometry3::identity()));
-    mass.insert(base, inertial(links[base]));
+    mass.insert(base, links[base].inertial);
     let mut stack = vec![base];
     while let Some(link) = stack.pop() {
         let (body, body_to_link) = merged[link];
         let first_child = stack.len();
         for joint in children.get(link).into_iter().flatten() {
-            let child = joint.child.link.as_str();
-            let placement = body_to_link * pose(&joint.origin);
-            if let Some(m) = &joint.mimic {
+            let child = joint.child.as_str();
+            let placement = body_to_link * joint.origin;
+            if let (Some(m), UJointType::Fixed) = (&joint.mimic, joint.joint_type) {
+                warnings
+                    .push(format!("joint '{}' is fixed: its <mimic> of joint '{}' is ignored", joint.name, m.joint));
+            } else if let Some(m) = &joint.mimic {
                 return Err(UrdfError::Unsupported(format!(
-                    "joint '{}' mimics joint '{}': mimic joints are not supported; remove its <mimic> element to import it as an independent joint",
-                    joint.name, m.joint
+                    "{}: joint '{}' mimics joint '{}': mimic joints are not supported; remove its <mimic> element to import it as an independent joint",
+                    at(joint.node),
+                    joint.name,
+                    m.joint
                 )));
             }
             let kind = match joint.joint_type {
-                urdf_rs::JointType::Fixed => {
-                    let props = inertial(links[child])
+                UJointType::Fixed => {
+                    let props = links[child]
+                        .inertial
                         .transformed(&placement.rotation.to_rotation_matrix(), &placement.translation.vector);
                     let entry = mass.get_mut(body).expect("every body has mass properties");
                     *entry = entry.lumped_with(&props);
@@ -195,11 +204,13 @@ pub fn import(
                     stack.push(child);
                     continue;
                 }
-                urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => JointKind::Revolute,
-                urdf_rs::JointType::Prismatic => JointKind::Prismatic,
-                ref other => {
+                UJointType::Revolute | UJointType::Continuous => JointKind::Revolute,
+                UJointType::Prismatic => JointKind::Prismatic,
+                UJointType::Floating | UJointType::Planar => {
+                    let t = required(joint.node, "type")?;
                     return Err(UrdfError::Unsupported(format!(
-                        "joint '{}' is of type {other:?}; gaitlab supports revolute, continuous, prismatic and fixed joints (and one floating joint from a massless root)",
+                        "{}: joint '{}' is of type \"{t}\"; gaitlab supports revolute, continuous, prismatic and fixed joints (and one floating joint from a massless root)",
+                        at(joint.node),
                         joint.name
                     )));
                 }
@@ -211,11 +222,11 @@ pub fn import(
                 parent: body.to_string(),
                 child: child.to_string(),
                 placement,
-                axis: Vector3::from(joint.axis.xyz.0),
+                axis: joint.axis,
                 limits,
             });
             merged.insert(child, (child, Isometry3::identity()));
-            mass.insert(child, inertial(links[child]));
+            mass.insert(child, links[child].inertial);
             body_order.push(child);
             stack.push(child);
         }
@@ -266,7 +277,7 @@ pub fn import(
             Some((origin, polygon)) => (body_to_link * origin, polygon.clone()),
             None => {
                 let (origin, polygon) =
-                    sole_from_collision_box(links[foot.link.as_str()]).ok_or_else(|| UrdfError::Foot {
+                    sole_from_collision_box(links[foot.link.as_str()].node)?.ok_or_else(|| UrdfError::Foot {
                         index,
                         field: "sole_polygon_m",
                         message: format!(
@@ -294,30 +305,6 @@ pub fn import(
     let model = builder.build().map_err(UrdfError::Model)?;
     Ok((model, warnings))
 }
-
-/// Numeric URDF attributes (space-separated lists for vectors).
-const NUMERIC_ATTRIBUTES: [&str; 20] = [
-    "value",
-    "xyz",
-    "rpy",
-    "ixx",
-    "ixy",
-    "ixz",
-    "iyy",
-    "iyz",
-    "izz",
-    "lower",
-    "upper",
-    "effort",
-    "velocity",
-    "size",
-    "radius",
-    "length",
-    "multiplier",
-    "offset",
-    "damping",
-    "friction",
-];
 
 /// Checks the XML's shape and size in one streaming pass, before any
 /// recursive parser runs: the root is `<robot>`, no DTD, nesting at most
@@ -433,64 +420,10 @@ fn position(text: &str, at: usize) -> String {
     format!("line {line} column {column}")
 }
 
-/// Parses URDF text, with the best position information available. The
-/// text is [`scan`]ned first: nothing recursive runs on unchecked text.
-fn parse(urdf: &str, caps: &UrdfCaps) -> Result<urdf_rs::Robot, UrdfError> {
-    scan(urdf, caps)?;
-    let doc = roxmltree::Document::parse(urdf).map_err(|e| UrdfError::Parse(format!("XML error: {e}")))?;
-    urdf_rs::read_from_string(urdf).map_err(|e| {
-        let located = doc.descendants().filter(|n| n.is_element()).find_map(|n| {
-            n.attributes().find_map(|a| {
-                let bad = NUMERIC_ATTRIBUTES.contains(&a.name())
-                    && a.value().split_whitespace().any(|v| v.parse::<f64>().is_err());
-                bad.then(|| {
-                    let pos = doc.text_pos_at(n.range().start);
-                    format!(
-                        "line {} column {}: <{} {}=\"{}\">: not a number",
-                        pos.row,
-                        pos.col,
-                        n.tag_name().name(),
-                        a.name(),
-                        a.value()
-                    )
-                })
-            })
-        });
-        UrdfError::Parse(match located {
-            Some(at) => format!("{at} ({e})"),
-            None => e.to_string(),
-        })
-    })
-}
-
-fn pose(p: &urdf_rs::Pose) -> Isometry3<f64> {
-    let [r, pitch, y] = p.rpy.0;
-    Isometry3::from_parts(Translation3::from(Vector3::from(p.xyz.0)), UnitQuaternion::from_euler_angles(r, pitch, y))
-}
-
-/// A link's own `<inertial>` in its link frame.
-fn inertial(link: &urdf_rs::Link) -> MassProperties {
-    let i = &link.inertial;
-    let tensor = nalgebra::Matrix3::new(
-        i.inertia.ixx,
-        i.inertia.ixy,
-        i.inertia.ixz, //
-        i.inertia.ixy,
-        i.inertia.iyy,
-        i.inertia.iyz, //
-        i.inertia.ixz,
-        i.inertia.iyz,
-        i.inertia.izz,
-    );
-    let frame = pose(&i.origin);
-    MassProperties { mass: i.mass.value, com: Vector3::zeros(), inertia: tensor }
-        .transformed(&frame.rotation.to_rotation_matrix(), &frame.translation.vector)
-}
-
-fn limits(joint: &urdf_rs::Joint, warnings: &mut Vec<String>) -> JointLimits {
+fn limits(joint: &UJoint, warnings: &mut Vec<String>) -> JointLimits {
     let l = &joint.limit;
     let rated = |v: f64| (v.is_finite() && v > 0.0).then_some(v);
-    let (lower, upper) = if joint.joint_type == urdf_rs::JointType::Continuous {
+    let (lower, upper) = if joint.joint_type == UJointType::Continuous {
         (None, None)
     } else if l.lower == 0.0 && l.upper == 0.0 {
         warnings.push(format!("joint '{}' has no position limits in its <limit>", joint.name));
@@ -505,18 +438,257 @@ fn limits(joint: &urdf_rs::Joint, warnings: &mut Vec<String>) -> JointLimits {
     JointLimits { lower, upper, velocity, effort }
 }
 
+/// A sole frame in its link's frame and the sole outline in it.
+type Sole = (Isometry3<f64>, Vec<Point2<f64>>);
+
 /// The bottom face of a link's first collision box: sole frame at the
-/// face centre with the box's axes, and the face's rectangle.
-fn sole_from_collision_box(link: &urdf_rs::Link) -> Option<(Isometry3<f64>, Vec<Point2<f64>>)> {
-    link.collision.iter().find_map(|c| match &c.geometry {
-        urdf_rs::Geometry::Box { size } => {
-            let [sx, sy, sz] = size.0;
-            let origin = pose(&c.origin) * Isometry3::translation(0.0, 0.0, -sz / 2.0);
-            let (hx, hy) = (sx / 2.0, sy / 2.0);
-            Some((origin, vec![Point2::new(hx, hy), Point2::new(-hx, hy), Point2::new(-hx, -hy), Point2::new(hx, -hy)]))
+/// face centre with the box's axes, and the face's rectangle. Read only
+/// for a foot link whose sole the request does not give.
+fn sole_from_collision_box(link: roxmltree::Node) -> Result<Option<Sole>, UrdfError> {
+    for c in children(link, "collision") {
+        let Some(b) = child(c, "geometry").and_then(|g| child(g, "box")) else { continue };
+        let [sx, sy, sz] = numbers::<3>(b, "size", None, false)?;
+        let origin = origin(c)? * Isometry3::translation(0.0, 0.0, -sz / 2.0);
+        let (hx, hy) = (sx / 2.0, sy / 2.0);
+        return Ok(Some((
+            origin,
+            vec![Point2::new(hx, hy), Point2::new(-hx, hy), Point2::new(-hx, -hy), Point2::new(hx, -hy)],
+        )));
+    }
+    Ok(None)
+}
+
+// ---------------------------------------------------------------------------
+// The reader: roxmltree's tree → the URDF elements the import uses.
+// ---------------------------------------------------------------------------
+
+/// A URDF joint type (`<joint type>`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum UJointType {
+    Revolute,
+    Continuous,
+    Prismatic,
+    Fixed,
+    Floating,
+    Planar,
+}
+
+/// `<mimic joint multiplier offset>`: `q = multiplier · q_joint + offset`.
+#[derive(Debug, Clone, PartialEq)]
+struct UMimic {
+    joint: String,
+    multiplier: f64,
+    offset: f64,
+}
+
+/// `<limit lower upper effort velocity>`; an absent attribute is 0
+/// (URDF's default for position limits; "not rated" for the others).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct ULimit {
+    lower: f64,
+    upper: f64,
+    effort: f64,
+    velocity: f64,
+}
+
+/// A `<link>` as the import uses it.
+struct ULink<'a, 'input> {
+    name: String,
+    /// The element, for its position in errors and its collision box.
+    node: roxmltree::Node<'a, 'input>,
+    /// Its `<inertial>` in the link frame (zero when absent).
+    inertial: MassProperties,
+}
+
+/// A `<joint>` as the import uses it.
+struct UJoint<'a, 'input> {
+    name: String,
+    node: roxmltree::Node<'a, 'input>,
+    joint_type: UJointType,
+    parent: String,
+    child: String,
+    /// `<origin>`: the joint frame in the parent link's frame.
+    origin: Isometry3<f64>,
+    /// `<axis xyz>`, (1, 0, 0) when absent (URDF's default).
+    axis: Vector3<f64>,
+    limit: ULimit,
+    mimic: Option<UMimic>,
+}
+
+/// The `<robot>` element.
+struct URobot<'a, 'input> {
+    name: String,
+    links: Vec<ULink<'a, 'input>>,
+    joints: Vec<UJoint<'a, 'input>>,
+}
+
+/// `line L column C: <tag name="…">`: where an element starts, for errors.
+fn at(node: roxmltree::Node) -> String {
+    let pos = node.document().text_pos_at(node.range().start);
+    let tag = node.tag_name().name();
+    match node.attribute("name") {
+        Some(name) => format!("line {} column {}: <{tag} name=\"{name}\">", pos.row, pos.col),
+        None => format!("line {} column {}: <{tag}>", pos.row, pos.col),
+    }
+}
+
+fn parse_error(node: roxmltree::Node, what: impl std::fmt::Display) -> UrdfError {
+    UrdfError::Parse(format!("{}: {what}", at(node)))
+}
+
+/// The element children of `node` called `tag`.
+fn children<'a, 'input: 'a>(
+    node: roxmltree::Node<'a, 'input>,
+    tag: &'static str,
+) -> impl Iterator<Item = roxmltree::Node<'a, 'input>> {
+    node.children().filter(move |c| c.is_element() && c.tag_name().name() == tag)
+}
+
+/// The first element child of `node` called `tag`.
+fn child<'a, 'input: 'a>(node: roxmltree::Node<'a, 'input>, tag: &'static str) -> Option<roxmltree::Node<'a, 'input>> {
+    children(node, tag).next()
+}
+
+/// A required attribute.
+fn required<'a>(node: roxmltree::Node<'a, '_>, attr: &str) -> Result<&'a str, UrdfError> {
+    node.attribute(attr).ok_or_else(|| parse_error(node, format!("the attribute '{attr}' is missing")))
+}
+
+/// `N` whitespace-separated numbers of attribute `attr`, or `default` when
+/// it is absent. `allow_infinite` accepts ±inf (limits); NaN never passes.
+fn numbers<const N: usize>(
+    node: roxmltree::Node,
+    attr: &str,
+    default: Option<[f64; N]>,
+    allow_infinite: bool,
+) -> Result<[f64; N], UrdfError> {
+    let Some(text) = node.attribute(attr) else {
+        return default.ok_or_else(|| parse_error(node, format!("the attribute '{attr}' is missing")));
+    };
+    let bad = |why: &str| parse_error(node, format!("{attr}=\"{text}\": {why}"));
+    let mut out = [0.0; N];
+    let mut count = 0;
+    for word in text.split_whitespace() {
+        let v: f64 = word.parse().map_err(|_| bad(&format!("'{word}' is not a number")))?;
+        if v.is_nan() || (v.is_infinite() && !allow_infinite) {
+            return Err(bad("not a finite number"));
         }
-        _ => None,
-    })
+        if count < N {
+            out[count] = v;
+        }
+        count += 1;
+    }
+    if count != N {
+        return Err(bad(&if N == 1 { "not one number".to_string() } else { format!("{count} numbers, not {N}") }));
+    }
+    Ok(out)
+}
+
+/// One number, or `default` when absent.
+fn number(node: roxmltree::Node, attr: &str, default: Option<f64>, allow_infinite: bool) -> Result<f64, UrdfError> {
+    numbers::<1>(node, attr, default.map(|d| [d]), allow_infinite).map(|[v]| v)
+}
+
+/// The rotation of URDF's `rpy = (roll, pitch, yaw)`: fixed-axis roll
+/// about x, then pitch about y, then yaw about z, `R = Rz(yaw)·Ry(pitch)·Rx(roll)`
+/// (the URDF specification's `<origin rpy>`). nalgebra's
+/// `from_euler_angles(roll, pitch, yaw)` is that product (tested).
+fn rpy_rotation([roll, pitch, yaw]: [f64; 3]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_euler_angles(roll, pitch, yaw)
+}
+
+/// An `<origin xyz rpy>` child of `node` (identity when absent; each
+/// attribute 0 when absent), the rpy composed as given.
+fn origin(node: roxmltree::Node) -> Result<Isometry3<f64>, UrdfError> {
+    let Some(o) = child(node, "origin") else { return Ok(Isometry3::identity()) };
+    let xyz = numbers::<3>(o, "xyz", Some([0.0; 3]), false)?;
+    let rpy = numbers::<3>(o, "rpy", Some([0.0; 3]), false)?;
+    Ok(Isometry3::from_parts(Translation3::from(Vector3::from(xyz)), rpy_rotation(rpy)))
+}
+
+/// A link's own `<inertial>` in its link frame: `<origin>` places the
+/// inertial frame (its rpy rotates the tensor, `I_link = R I Rᵀ`),
+/// `<mass value>` and the six `<inertia>` entries are required.
+fn read_inertial(link: roxmltree::Node) -> Result<MassProperties, UrdfError> {
+    let Some(i) = child(link, "inertial") else { return Ok(MassProperties::ZERO) };
+    let mass_node = child(i, "mass").ok_or_else(|| parse_error(i, "no <mass> element"))?;
+    let mass = number(mass_node, "value", None, false)?;
+    let t = child(i, "inertia").ok_or_else(|| parse_error(i, "no <inertia> element"))?;
+    let e = |name: &str| number(t, name, None, false);
+    let (ixx, ixy, ixz, iyy, iyz, izz) = (e("ixx")?, e("ixy")?, e("ixz")?, e("iyy")?, e("iyz")?, e("izz")?);
+    let tensor = nalgebra::Matrix3::new(ixx, ixy, ixz, ixy, iyy, iyz, ixz, iyz, izz);
+    let frame = origin(i)?;
+    Ok(MassProperties { mass, com: Vector3::zeros(), inertia: tensor }
+        .transformed(&frame.rotation.to_rotation_matrix(), &frame.translation.vector))
+}
+
+fn read_joint<'a, 'input>(j: roxmltree::Node<'a, 'input>) -> Result<UJoint<'a, 'input>, UrdfError> {
+    let name = required(j, "name")?.to_string();
+    let joint_type = match required(j, "type")? {
+        "revolute" => UJointType::Revolute,
+        "continuous" => UJointType::Continuous,
+        "prismatic" => UJointType::Prismatic,
+        "fixed" => UJointType::Fixed,
+        "floating" => UJointType::Floating,
+        "planar" => UJointType::Planar,
+        other => {
+            return Err(parse_error(
+                j,
+                format!(
+                    "type=\"{other}\" is not a URDF joint type (revolute, continuous, prismatic, fixed, floating, planar)"
+                ),
+            ));
+        }
+    };
+    let link_of = |tag: &'static str| -> Result<String, UrdfError> {
+        let n = child(j, tag).ok_or_else(|| parse_error(j, format!("no <{tag}> element")))?;
+        Ok(required(n, "link")?.to_string())
+    };
+    let (parent, child_link) = (link_of("parent")?, link_of("child")?);
+    let axis = match child(j, "axis") {
+        Some(a) => Vector3::from(numbers::<3>(a, "xyz", Some([1.0, 0.0, 0.0]), false)?),
+        None => Vector3::x(),
+    };
+    let limit = match child(j, "limit") {
+        Some(l) => ULimit {
+            lower: number(l, "lower", Some(0.0), true)?,
+            upper: number(l, "upper", Some(0.0), true)?,
+            effort: number(l, "effort", Some(0.0), true)?,
+            velocity: number(l, "velocity", Some(0.0), true)?,
+        },
+        None => ULimit::default(),
+    };
+    let mimic = match child(j, "mimic") {
+        Some(m) => Some(UMimic {
+            joint: required(m, "joint")?.to_string(),
+            multiplier: number(m, "multiplier", Some(1.0), false)?,
+            offset: number(m, "offset", Some(0.0), false)?,
+        }),
+        None => None,
+    };
+    Ok(UJoint { name, node: j, joint_type, parent, child: child_link, origin: origin(j)?, axis, limit, mimic })
+}
+
+/// Reads the `<robot>` element's `<link>` and `<joint>` children; every
+/// other element (materials, transmissions, gazebo tags, visuals,
+/// collisions) is left unread, so nothing the model does not use can fail
+/// the import.
+fn read<'a, 'input>(doc: &'a roxmltree::Document<'input>) -> Result<URobot<'a, 'input>, UrdfError> {
+    let root = doc.root_element();
+    let name = root.attribute("name").unwrap_or_default().to_string();
+    let mut links = Vec::new();
+    for l in children(root, "link") {
+        links.push(ULink { name: required(l, "name")?.to_string(), node: l, inertial: read_inertial(l)? });
+    }
+    let joints = children(root, "joint").map(read_joint).collect::<Result<Vec<_>, _>>()?;
+    Ok(URobot { name, links, joints })
+}
+
+/// Parses URDF text. The text is [`scan`]ned first: nothing recursive
+/// runs on unchecked text.
+fn parse<'input>(urdf: &'input str, caps: &UrdfCaps) -> Result<roxmltree::Document<'input>, UrdfError> {
+    scan(urdf, caps)?;
+    roxmltree::Document::parse(urdf).map_err(|e| UrdfError::Parse(format!("XML error: {e}")))
 }
 
 /// The API's caps (`api/limits.rs`), restated for the domain's tests; the
@@ -685,12 +857,16 @@ mod tests {
             "<child link=\"r_shank\"/>\n    <mimic joint=\"l_knee\" multiplier=\"1\"/>",
         );
         match import(&mimic, &feet(), None, &TEST_CAPS) {
-            Err(UrdfError::Unsupported(m)) => assert!(m.contains("r_knee") && m.contains("mimic"), "{m}"),
+            Err(UrdfError::Unsupported(m)) => {
+                assert!(m.contains("<joint name=\"r_knee\">") && m.contains("mimic") && m.starts_with("line "), "{m}")
+            }
             other => panic!("{other:?}"),
         }
         let planar = BIPED12.replacen("type=\"revolute\"", "type=\"planar\"", 1);
         match import(&planar, &feet(), None, &TEST_CAPS) {
-            Err(UrdfError::Unsupported(m)) => assert!(m.contains("l_hip_yaw") && m.contains("Planar"), "{m}"),
+            Err(UrdfError::Unsupported(m)) => {
+                assert!(m.contains("l_hip_yaw") && m.contains("\"planar\"") && m.starts_with("line "), "{m}")
+            }
             other => panic!("{other:?}"),
         }
         match import("<robot name=\"x\"><link name=\"a\"></robot>", &feet(), None, &TEST_CAPS) {
@@ -709,6 +885,90 @@ mod tests {
             import(BIPED12, &no_box, None, &TEST_CAPS),
             Err(UrdfError::Foot { index: 0, field: "sole_polygon_m", .. })
         ));
+    }
+
+    /// Every reading error names the line, the element and the attribute.
+    #[test]
+    fn reading_errors_name_the_line_the_element_and_the_attribute() {
+        let line_of = |text: &str, needle: &str| text[..text.find(needle).unwrap()].matches('\n').count() + 1;
+        let cases = [
+            // (replace, with, lines from the change to the element, expected pieces of the message)
+            ("<mass value=\"3.0\"/>", "<mass value=\"three\"/>", 0, vec!["<mass>", "value=\"three\"", "not a number"]),
+            ("<mass value=\"3.0\"/>", "<mass/>", 0, vec!["<mass>", "'value' is missing"]),
+            ("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 1\"/>", 0, vec!["<axis>", "2 numbers, not 3"]),
+            ("<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 NaN 1\"/>", 0, vec!["<axis>", "not a finite number"]),
+            ("<parent link=\"pelvis\"/>", "<parent/>", 0, vec!["<parent>", "'link' is missing"]),
+            ("type=\"revolute\"", "type=\"hinge\"", 0, vec!["<joint name=\"l_hip_yaw\">", "not a URDF joint type"]),
+            ("<parent link=\"pelvis\"/>", "<parent link=\"pelvs\"/>", 1, vec!["<joint name=\"imu_mount\">", "'pelvs'"]),
+        ];
+        for (from, to, up, expected) in cases {
+            let text = BIPED12.replacen(from, to, 1);
+            assert_ne!(text, BIPED12);
+            let line = line_of(&text, to) - up;
+            match import(&text, &feet(), None, &TEST_CAPS) {
+                Err(UrdfError::Parse(m)) => {
+                    assert!(m.starts_with(&format!("line {line} column ")), "{to}: {m}");
+                    for e in &expected {
+                        assert!(m.contains(e), "{to}: {m}");
+                    }
+                }
+                other => panic!("{to}: {other:?}"),
+            }
+        }
+    }
+
+    /// What the model does not use is never read: an empty `<texture/>`
+    /// (iCub's), a mesh without a file name, unknown elements and a
+    /// visual with a broken box all leave the import as it was.
+    #[test]
+    fn visuals_and_collisions_the_model_does_not_use_never_fail_an_import() {
+        let junk = "<visual><geometry><mesh/></geometry><material name=\"m\"><texture/></material></visual>\
+                    <collision><geometry><box size=\"not a box\"/></geometry></collision><gazebo><x/></gazebo>";
+        let text = BIPED12.replace("<link name=\"l_thigh\">", &format!("<link name=\"l_thigh\">{junk}"));
+        assert_ne!(text, BIPED12);
+        let (a, _) = import(&text, &feet(), None, &TEST_CAPS).unwrap();
+        let (b, _) = import(BIPED12, &feet(), None, &TEST_CAPS).unwrap();
+        assert_eq!(a, b);
+        // A foot link's collision box is read, and a broken one is an error at its line.
+        let broken = BIPED12.replacen("<box size=\"0.22 0.1 0.01\"/>", "<box size=\"0.22 0.1\"/>", 1);
+        assert_ne!(broken, BIPED12);
+        match import(&broken, &feet(), None, &TEST_CAPS) {
+            Err(UrdfError::Parse(m)) => assert!(m.contains("<box>") && m.contains("size=\"0.22 0.1\""), "{m}"),
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// A `<mimic>` on a fixed joint moves nothing: ignored, with a warning
+    /// naming the joint (Talos's grippers have them).
+    #[test]
+    fn a_mimic_on_a_fixed_joint_is_ignored_with_a_warning() {
+        let text = BIPED12.replacen(
+            "<child link=\"imu\"/>",
+            "<child link=\"imu\"/><mimic joint=\"l_knee\" multiplier=\"2\"/>",
+            1,
+        );
+        assert_ne!(text, BIPED12);
+        let (model, warnings) = import(&text, &feet(), None, &TEST_CAPS).unwrap();
+        assert_eq!(model, import(BIPED12, &feet(), None, &TEST_CAPS).unwrap().0);
+        assert!(warnings.iter().any(|w| w.contains("'imu_mount' is fixed") && w.contains("ignored")), "{warnings:?}");
+    }
+
+    /// URDF's rpy is the fixed-axis product `Rz(yaw)·Ry(pitch)·Rx(roll)`,
+    /// written out here from elementary rotations, also next to the
+    /// pitch = ±π/2 singularity, where a round trip through Euler angles
+    /// loses digits; the composed rotation agrees to round-off (1e-15).
+    #[test]
+    fn rpy_is_composed_as_urdf_defines_it() {
+        use nalgebra::Rotation3;
+        let h = std::f64::consts::FRAC_PI_2;
+        for rpy in [[0.3, -0.2, 1.1], [1.2, h, -0.4], [-0.7, -h + 1e-9, 2.5], [3.0, h - 1e-6, 3.1]] {
+            let [r, p, y] = rpy;
+            let product = Rotation3::from_axis_angle(&Vector3::z_axis(), y)
+                * Rotation3::from_axis_angle(&Vector3::y_axis(), p)
+                * Rotation3::from_axis_angle(&Vector3::x_axis(), r);
+            let ours = rpy_rotation(rpy).to_rotation_matrix();
+            assert!((ours.matrix() - product.matrix()).abs().max() < 1e-15, "{rpy:?}");
+        }
     }
 
     /// `<robot>` with `inner` between a first link and the end.
@@ -732,7 +992,7 @@ mod tests {
         let m = too_large(&deep);
         assert!(m.contains("line 1") && m.contains("nested more than 32"), "{m}");
         // The finding's crasher (4,000 levels, which overflowed the stack in
-        // urdf-rs) is refused by the import itself, with no parser run.
+        // the URDF parser of the time) is refused by the import itself, with no parser run.
         let crasher = robot(&format!("{}{}", "<x>".repeat(4000), "</x>".repeat(4000)));
         assert!(matches!(import(&crasher, &feet(), None, &TEST_CAPS), Err(UrdfError::TooLarge(_))));
         // Self-closing elements do not nest.
