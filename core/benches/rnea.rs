@@ -132,7 +132,7 @@ fn rnea(c: &mut Criterion) {
         UrdfFoot { side: Side::Left, link: "l_sole".into(), sole: None },
         UrdfFoot { side: Side::Right, link: "r_sole".into(), sole: None },
     ];
-    let (biped, _) = import(BIPED12, &feet, None, &gaitlab_core::api::urdf::URDF_CAPS).unwrap();
+    let (biped, _) = import(BIPED12, &feet, None, &gaitlab_core::api::urdf::URDF_CAPS, &Default::default()).unwrap();
     let nq = biped.nq();
     let by_index = |f: fn(f64) -> f64| (0..nq).map(|j| f(j as f64)).collect::<Vec<f64>>();
     let joints12 = [by_index(|j| 0.3 * (1.7 * j).sin()), by_index(f64::cos), by_index(|j| 2.0 * (0.5 * j).sin())];

@@ -13,7 +13,8 @@
 
 use gaitlab_core::api::urdf::URDF_CAPS;
 use gaitlab_core::model::Side;
-use gaitlab_core::model::urdf::{UrdfFoot, import};
+use gaitlab_core::model::inertia::InertiaPolicy;
+use gaitlab_core::model::urdf::{UrdfFoot, UrdfOptions, import};
 use nalgebra::{Isometry3, Point2};
 use serde_json::Value;
 use sha2::{Digest, Sha256};
@@ -69,14 +70,8 @@ fn robots() -> Vec<Robot> {
 
 /// Files that the import still rejects, each with a piece of its error:
 /// the list only shrinks (a listed file that imports fails the test too).
-const STILL_REJECTED: &[(&str, &str)] = &[
-    ("talos_full_v2", "mimic"),
-    ("talos_full_v2_box", "mimic"),
-    ("romeo", "mimic"),
-    ("romeo_small", "triangle inequality"),
-    ("romeo_laas_small", "semi-definite"),
-    ("alex_psyonic_hands", "mimic"),
-];
+const STILL_REJECTED: &[(&str, &str)] =
+    &[("talos_full_v2", "mimic"), ("talos_full_v2_box", "mimic"), ("romeo", "mimic"), ("alex_psyonic_hands", "mimic")];
 
 #[test]
 fn every_humanoid_of_example_robot_data_imports() {
@@ -84,9 +79,22 @@ fn every_humanoid_of_example_robot_data_imports() {
     let mut report = Vec::new();
     for robot in robots() {
         let expected = STILL_REJECTED.iter().find(|(n, _)| *n == robot.name).map(|(_, m)| *m);
-        match (import(&robot.text, &robot.feet, None, &URDF_CAPS), expected) {
+        match (import(&robot.text, &robot.feet, None, &URDF_CAPS, &UrdfOptions::default()), expected) {
             (Ok((model, warnings)), None) => {
-                report.push(format!("{}: imported, {} joints, {} warnings", robot.name, model.nq(), warnings.len()))
+                let inertias: Vec<&String> = warnings.iter().filter(|w| w.contains("kept as given")).collect();
+                report.push(format!(
+                    "{}: imported, {} joints, {} warnings, {} unphysical inertias kept{}",
+                    robot.name,
+                    model.nq(),
+                    warnings.len(),
+                    inertias.len(),
+                    inertias.iter().map(|w| format!("\n    {w}")).collect::<String>()
+                ));
+                // The same file imports with its inertias repaired.
+                let repair = UrdfOptions { inertia: InertiaPolicy::Repair };
+                if let Err(e) = import(&robot.text, &robot.feet, None, &URDF_CAPS, &repair) {
+                    failures.push(format!("{}: rejected with inertia repair: {e:?}", robot.name));
+                }
             }
             (Ok(_), Some(_)) => failures.push(format!("{}: imports now; take it off STILL_REJECTED", robot.name)),
             (Err(e), Some(m)) if format!("{e:?}").contains(m) => {

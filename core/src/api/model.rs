@@ -235,6 +235,46 @@ pub struct Foot {
     pub sole_polygon_m: Vec<[f64; 2]>,
 }
 
+/// What to do with a link inertia that is finite and symmetric but not
+/// physical: a negative principal moment, or principal moments outside the
+/// triangle inequality I₁ + I₂ ≥ I₃.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum InertiaHandling {
+    /// Refuse the model.
+    #[default]
+    Strict,
+    /// Use the inertia as given (kinematics and the CoM do not use it; the
+    /// dynamics do, as given).
+    Keep,
+    /// Replace it by the nearest valid inertia with the same principal
+    /// axes: negative moments raised to 0, then the excess e = I₃ − I₁ − I₂
+    /// shared out (e/3 added to I₁ and I₂, taken from I₃).
+    Repair,
+}
+
+impl InertiaHandling {
+    fn is_strict(&self) -> bool {
+        *self == InertiaHandling::Strict
+    }
+}
+
+impl From<InertiaHandling> for crate::model::inertia::InertiaPolicy {
+    fn from(h: InertiaHandling) -> Self {
+        use crate::model::inertia::InertiaPolicy;
+        match h {
+            InertiaHandling::Strict => InertiaPolicy::Strict,
+            InertiaHandling::Keep => InertiaPolicy::Keep,
+            InertiaHandling::Repair => InertiaPolicy::Repair,
+        }
+    }
+}
+
+fn strict() -> InertiaHandling {
+    InertiaHandling::Strict
+}
+
 /// A complete robot model: a tree of links on a floating base, and its feet.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -253,6 +293,12 @@ pub struct RobotModel {
     pub frames: Vec<Frame>,
     /// The left and the right foot.
     pub feet: Vec<Foot>,
+    /// What to do with a link inertia that is not physical (see
+    /// `InertiaHandling`). A URDF import that kept one says `keep` here, so
+    /// that the model it returns is accepted as it is.
+    #[serde(default = "strict", skip_serializing_if = "InertiaHandling::is_strict")]
+    #[cfg_attr(feature = "openapi", schema(default = strict))]
+    pub inertia: InertiaHandling,
 }
 
 /// The robot a request is about: a built-in preset or an inline model.
@@ -313,6 +359,7 @@ impl RobotModel {
 
     fn builder(&self) -> ModelBuilder {
         let mut b = ModelBuilder::new(self.name.clone(), self.base_link.clone());
+        b.inertia_policy(self.inertia.into());
         for l in &self.links {
             b.link(LinkSpec {
                 name: l.name.clone(),
@@ -412,6 +459,13 @@ impl RobotModel {
                     }
                 })
                 .collect(),
+            // A model holds an unphysical inertia only if it was built to
+            // keep it: say so, so that the wire model builds again.
+            inertia: if bodies.iter().any(|b| crate::model::inertia::inertia_problem(&b.inertia).is_some()) {
+                InertiaHandling::Keep
+            } else {
+                InertiaHandling::Strict
+            },
         }
     }
 }

@@ -4,11 +4,11 @@ use super::limits::{
     MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES, MAX_URDF_BYTES, MAX_URDF_DEPTH, MAX_URDF_ELEMENTS,
     MAX_URDF_JOINTS, MAX_URDF_LINKS,
 };
-use super::model::{Origin, RobotModel, SideName, model_problem};
+use super::model::{InertiaHandling, Origin, RobotModel, SideName, model_problem};
 use super::problem::{Problem, ProblemKind};
 use super::{Ctx, Warning};
 use crate::model::ModelItem;
-use crate::model::urdf::{UrdfCaps, UrdfError, UrdfFoot, import};
+use crate::model::urdf::{UrdfCaps, UrdfError, UrdfFoot, UrdfOptions, import};
 use nalgebra::Point2;
 use serde::{Deserialize, Serialize};
 
@@ -61,6 +61,19 @@ pub struct UrdfImportRequest {
     #[serde(default)]
     #[cfg_attr(feature = "openapi", schema(min_length = 1))]
     pub name: Option<String>,
+    /// A link inertia with a negative principal moment or outside the
+    /// triangle inequality I₁ + I₂ ≥ I₃ (common in exported URDFs): `keep`
+    /// it as given (the default; the returned model then says `"inertia":
+    /// "keep"`), `repair` it to the nearest valid inertia with the same
+    /// principal axes, or refuse the URDF (`strict`). Each such link gets a
+    /// warning naming the violation and its size.
+    #[serde(default = "keep")]
+    #[cfg_attr(feature = "openapi", schema(default = keep))]
+    pub inertia: InertiaHandling,
+}
+
+fn keep() -> InertiaHandling {
+    InertiaHandling::Keep
 }
 
 /// The imported model.
@@ -103,7 +116,9 @@ pub fn import_urdf(req: UrdfImportRequest, _ctx: &Ctx) -> Result<UrdfImportRespo
         };
         feet.push(UrdfFoot { side: f.side.into(), link: f.link.clone(), sole });
     }
-    let (model, warnings) = import(&req.urdf, &feet, req.name.as_deref(), &URDF_CAPS).map_err(urdf_problem)?;
+    let options = UrdfOptions { inertia: req.inertia.into() };
+    let (model, warnings) =
+        import(&req.urdf, &feet, req.name.as_deref(), &URDF_CAPS, &options).map_err(urdf_problem)?;
     Ok(UrdfImportResponse {
         model: RobotModel::from_model(&model),
         warnings: warnings.into_iter().map(|m| Warning::general("urdf_import", m)).collect(),
@@ -169,6 +184,48 @@ fn check_feet(feet: &[UrdfFootRequest]) -> Result<(), Problem> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An unphysical inertia (l_shank: 0.0015 + 0.012 < 0.03) imports by
+    /// default with a warning, and the model that comes back says
+    /// `"inertia": "keep"` on the wire, so that it is accepted inline as it
+    /// is; without that field it is refused at the link, as before. `strict`
+    /// refuses the URDF, `repair` returns a model with no such field.
+    #[test]
+    fn a_kept_inertia_travels_with_the_model() {
+        let urdf = include_str!("../../../tests/data/biped12.urdf").replacen(
+            "<inertia ixx=\"0.012\" iyy=\"0.012\" izz=\"0.0015\"",
+            "<inertia ixx=\"0.03\" iyy=\"0.012\" izz=\"0.0015\"",
+            1,
+        );
+        let request = |inertia: Option<&str>| {
+            let mut r = serde_json::json!({"urdf": urdf, "feet": [{"side": "left", "link": "l_sole"}, {"side": "right", "link": "r_sole"}]});
+            if let Some(i) = inertia {
+                r["inertia"] = i.into();
+            }
+            serde_json::from_value::<UrdfImportRequest>(r).unwrap()
+        };
+        let reply = import_urdf(request(None), &Ctx::detached()).unwrap();
+        assert!(reply.warnings.iter().any(|w| w.message.contains("'l_shank'")), "{:?}", reply.warnings);
+        let wire = serde_json::to_value(&reply.model).unwrap();
+        assert_eq!(wire["inertia"], "keep");
+        let back: RobotModel = serde_json::from_value(wire.clone()).unwrap();
+        assert!(back.to_model("/robot/model").is_ok());
+        let mut strict = wire;
+        strict.as_object_mut().unwrap().remove("inertia");
+        let strict: RobotModel = serde_json::from_value(strict).unwrap();
+        let p = strict.to_model("/robot/model").unwrap_err();
+        assert!(
+            p.errors.iter().any(|e| e.pointer.ends_with("/inertia_kgm2") && e.message.contains("triangle")),
+            "{p:?}"
+        );
+
+        let p = import_urdf(request(Some("strict")), &Ctx::detached()).unwrap_err();
+        assert_eq!((p.status, p.errors[0].pointer.as_str()), (422, "/urdf"));
+        assert!(p.errors[0].message.contains("l_shank"), "{p:?}");
+        let repaired = import_urdf(request(Some("repair")), &Ctx::detached()).unwrap();
+        assert_eq!(repaired.model.inertia, InertiaHandling::Strict);
+        assert!(serde_json::to_value(&repaired.model).unwrap().get("inertia").is_none());
+    }
 
     /// The domain's URDF tests run with the API's caps.
     #[test]

@@ -597,7 +597,8 @@ mod tests {
             UrdfFoot { side: crate::model::Side::Left, link: "l_sole".into(), sole: None },
             UrdfFoot { side: crate::model::Side::Right, link: "r_sole".into(), sole: None },
         ];
-        let (model, _) = import(BIPED12_URDF, &feet, None, &crate::model::urdf::TEST_CAPS).unwrap();
+        let (model, _) =
+            import(BIPED12_URDF, &feet, None, &crate::model::urdf::TEST_CAPS, &Default::default()).unwrap();
         let worst = compare_with_pinocchio(&model, PINOCCHIO_BIPED12);
         eprintln!("RNEA vs Pinocchio 4.1.0 on biped12.urdf: worst difference {worst:.1e}");
     }

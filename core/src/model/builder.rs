@@ -5,7 +5,9 @@
 //! the offending item and the field (wire field names, so the API can point
 //! at them). Checks: finite numbers everywhere; link mass ≥ 0 with zero
 //! allowed only for a massless link (zero inertia too) and a positive
-//! total mass; physical inertia ([`super::inertia::check_inertia`]); non-zero joint
+//! total mass; physical inertia ([`super::inertia::check_inertia`]; by the
+//! builder's [`InertiaPolicy`], an unphysical one can instead be kept or
+//! repaired); non-zero joint
 //! axes; ordered, non-negative limits; unique names; one parent joint per
 //! link, none for the base; every link connected to the base (which also
 //! excludes cycles); a left and a right foot on existing links with convex
@@ -15,7 +17,7 @@
 //! siblings in the order their joints were given, and derives each leg as
 //! the joints on the path from the base to the foot's body.
 
-use super::inertia::check_inertia;
+use super::inertia::{InertiaPolicy, inertia_problem, repair_inertia};
 use super::{Body, Foot, Frame, Joint, JointKind, JointLimits, Leg, Model, Side};
 use crate::stability::polygon::{is_strictly_convex_ccw, signed_area};
 use nalgebra::{Isometry3, Matrix3, Point2, Unit, Vector3};
@@ -126,6 +128,7 @@ pub struct ModelBuilder {
     joints: Vec<JointSpec>,
     frames: Vec<FrameSpec>,
     feet: Vec<FootSpec>,
+    inertia: InertiaPolicy,
 }
 
 impl ModelBuilder {
@@ -133,6 +136,15 @@ impl ModelBuilder {
     /// called `base_link`.
     pub fn new(name: impl Into<String>, base_link: impl Into<String>) -> Self {
         ModelBuilder { name: name.into(), base: base_link.into(), ..Default::default() }
+    }
+
+    /// What to do with a link inertia that is well formed but not physical
+    /// (a negative principal moment, the triangle inequality violated):
+    /// refuse it ([`InertiaPolicy::Strict`], the default), keep it, or
+    /// repair it ([`repair_inertia`]).
+    pub fn inertia_policy(&mut self, policy: InertiaPolicy) -> &mut Self {
+        self.inertia = policy;
+        self
     }
 
     /// Adds a link.
@@ -181,7 +193,7 @@ impl ModelBuilder {
             } else if link_index.insert(l.name.as_str(), i).is_some() {
                 report(ModelItem::Link(i), "name", format!("link name '{}' is used twice", l.name));
             }
-            check_link(l, i, &mut report);
+            check_link(l, i, self.inertia, &mut report);
         }
         let base = match link_index.get(self.base.as_str()) {
             Some(&b) => Some(b),
@@ -378,7 +390,10 @@ impl ModelBuilder {
                 parent,
                 mass: spec.mass,
                 com: spec.com,
-                inertia: spec.inertia,
+                inertia: match (self.inertia, inertia_problem(&spec.inertia)) {
+                    (InertiaPolicy::Repair, Some(_)) => repair_inertia(&spec.inertia),
+                    _ => spec.inertia,
+                },
             });
         }
         let mut frames: Vec<Frame> = self
@@ -417,7 +432,7 @@ impl ModelBuilder {
     }
 }
 
-fn check_link(l: &LinkSpec, i: usize, report: &mut impl FnMut(ModelItem, &'static str, String)) {
+fn check_link(l: &LinkSpec, i: usize, policy: InertiaPolicy, report: &mut impl FnMut(ModelItem, &'static str, String)) {
     let item = ModelItem::Link(i);
     let name = &l.name;
     if !l.mass.is_finite() || l.mass < 0.0 {
@@ -426,7 +441,8 @@ fn check_link(l: &LinkSpec, i: usize, report: &mut impl FnMut(ModelItem, &'stati
     if l.com.iter().any(|v| !v.is_finite()) {
         report(item, "com_m", format!("link '{name}': centre of mass is not finite"));
     }
-    if let Err(e) = check_inertia(&l.inertia) {
+    let problem = inertia_problem(&l.inertia).filter(|p| !p.is_physical() || policy == InertiaPolicy::Strict);
+    if let Some(e) = problem {
         report(item, "inertia_kgm2", format!("link '{name}': {e}"));
     } else if l.mass == 0.0 && l.inertia.abs().max() > MASSLESS_INERTIA_TOLERANCE {
         report(

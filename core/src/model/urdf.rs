@@ -43,7 +43,7 @@
 //! their position, and every attribute is read by this module, which knows
 //! the element it reads.
 
-use super::inertia::MassProperties;
+use super::inertia::{InertiaPolicy, MassProperties, inertia_problem, repair_inertia};
 use super::{
     FootSpec, FrameSpec, JointKind, JointLimits, JointSpec, LinkSpec, Model, ModelBuilder, ModelProblem, Side,
 };
@@ -69,6 +69,21 @@ pub struct UrdfCaps {
     pub joints: usize,
     /// Most links merged through fixed joints, kept as frames.
     pub frames: usize,
+}
+
+/// How to import: what the caller decides about the URDF's content.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct UrdfOptions {
+    /// A link inertia with a negative principal moment or outside the
+    /// triangle inequality: kept as given with a warning (the default),
+    /// repaired ([`repair_inertia`]) with a warning, or refused.
+    pub inertia: InertiaPolicy,
+}
+
+impl Default for UrdfOptions {
+    fn default() -> Self {
+        UrdfOptions { inertia: InertiaPolicy::Keep }
+    }
 }
 
 /// A foot to identify in the URDF.
@@ -114,6 +129,7 @@ pub fn import(
     feet: &[UrdfFoot],
     name: Option<&str>,
     caps: &UrdfCaps,
+    options: &UrdfOptions,
 ) -> Result<(Model, Vec<String>), UrdfError> {
     let doc = parse(urdf, caps)?;
     let robot = read(&doc)?;
@@ -124,6 +140,36 @@ pub fn import(
         if links.insert(l.name.as_str(), l).is_some() {
             return Err(parse_error(l.node, "a second <link> of this name"));
         }
+    }
+    // Each link's own inertia, checked (and kept, repaired or refused)
+    // before any is lumped, so that the warning names the URDF link.
+    let mut inertial: HashMap<&str, MassProperties> = HashMap::new();
+    for l in &robot.links {
+        let mut m = l.inertial;
+        if let Some(problem) = inertia_problem(&m.inertia) {
+            match options.inertia {
+                InertiaPolicy::Strict => {
+                    return Err(UrdfError::Unsupported(format!(
+                        "{}: link '{}': {problem}; import with inertia \"keep\" or \"repair\" to go on",
+                        at(l.node),
+                        l.name
+                    )));
+                }
+                InertiaPolicy::Keep => {
+                    warnings.push(format!("link '{}': {problem}; kept as given (inertia \"keep\")", l.name));
+                }
+                InertiaPolicy::Repair => {
+                    let repaired = repair_inertia(&m.inertia);
+                    warnings.push(format!(
+                        "link '{}': {problem}; repaired to the nearest valid inertia with the same principal axes (largest entry change {:e} kg·m²)",
+                        l.name,
+                        (repaired - m.inertia).abs().max()
+                    ));
+                    m.inertia = repaired;
+                }
+            }
+        }
+        inertial.insert(l.name.as_str(), m);
     }
     let mut children: HashMap<&str, Vec<&UJoint>> = HashMap::new();
     let mut has_parent: HashMap<&str, &str> = HashMap::new();
@@ -167,12 +213,15 @@ pub fn import(
 
     // Depth-first from the base. `merged[link] = (body link, body → link)`.
     let mut builder = ModelBuilder::new(name.unwrap_or(&robot.name).to_string(), base.to_string());
+    // Lumps of kept inertias are kept too; lumps of valid (or repaired)
+    // ones are valid.
+    builder.inertia_policy(options.inertia);
     let mut merged: HashMap<&str, (&str, Isometry3<f64>)> = HashMap::new();
     let mut mass: HashMap<&str, MassProperties> = HashMap::new();
     let mut body_order: Vec<&str> = vec![base];
     let mut fixed_names = Vec::new();
     merged.insert(base, (base, Isometry3::identity()));
-    mass.insert(base, links[base].inertial);
+    mass.insert(base, inertial[base]);
     let mut stack = vec![base];
     while let Some(link) = stack.pop() {
         let (body, body_to_link) = merged[link];
@@ -193,8 +242,7 @@ pub fn import(
             }
             let kind = match joint.joint_type {
                 UJointType::Fixed => {
-                    let props = links[child]
-                        .inertial
+                    let props = inertial[child]
                         .transformed(&placement.rotation.to_rotation_matrix(), &placement.translation.vector);
                     let entry = mass.get_mut(body).expect("every body has mass properties");
                     *entry = entry.lumped_with(&props);
@@ -226,7 +274,7 @@ pub fn import(
                 limits,
             });
             merged.insert(child, (child, Isometry3::identity()));
-            mass.insert(child, links[child].inertial);
+            mass.insert(child, inertial[child]);
             body_order.push(child);
             stack.push(child);
         }
@@ -809,7 +857,7 @@ mod tests {
 
     #[test]
     fn biped12_imports_to_the_hand_built_model() {
-        let (imported, warnings) = import(BIPED12, &feet(), None, &TEST_CAPS).unwrap();
+        let (imported, warnings) = import(BIPED12, &feet(), None, &TEST_CAPS, &UrdfOptions::default()).unwrap();
         let hand = hand_built();
         assert_eq!(imported.nq(), 12);
         assert!(warnings.iter().any(|w| w.contains("floating joint 'floating_base'")), "{warnings:?}");
@@ -856,33 +904,34 @@ mod tests {
             "<child link=\"r_shank\"/>",
             "<child link=\"r_shank\"/>\n    <mimic joint=\"l_knee\" multiplier=\"1\"/>",
         );
-        match import(&mimic, &feet(), None, &TEST_CAPS) {
+        match import(&mimic, &feet(), None, &TEST_CAPS, &UrdfOptions::default()) {
             Err(UrdfError::Unsupported(m)) => {
                 assert!(m.contains("<joint name=\"r_knee\">") && m.contains("mimic") && m.starts_with("line "), "{m}")
             }
             other => panic!("{other:?}"),
         }
         let planar = BIPED12.replacen("type=\"revolute\"", "type=\"planar\"", 1);
-        match import(&planar, &feet(), None, &TEST_CAPS) {
+        match import(&planar, &feet(), None, &TEST_CAPS, &UrdfOptions::default()) {
             Err(UrdfError::Unsupported(m)) => {
                 assert!(m.contains("l_hip_yaw") && m.contains("\"planar\"") && m.starts_with("line "), "{m}")
             }
             other => panic!("{other:?}"),
         }
-        match import("<robot name=\"x\"><link name=\"a\"></robot>", &feet(), None, &TEST_CAPS) {
+        match import("<robot name=\"x\"><link name=\"a\"></robot>", &feet(), None, &TEST_CAPS, &UrdfOptions::default())
+        {
             Err(UrdfError::Parse(m)) => assert!(!m.is_empty()),
             other => panic!("{other:?}"),
         }
         let mut bad_feet = feet();
         bad_feet[1].link = "r_toe".into();
-        match import(BIPED12, &bad_feet, None, &TEST_CAPS) {
+        match import(BIPED12, &bad_feet, None, &TEST_CAPS, &UrdfOptions::default()) {
             Err(UrdfError::Foot { index: 1, field: "link", message }) => assert!(message.contains("r_toe")),
             other => panic!("{other:?}"),
         }
         let mut no_box = feet();
         no_box[0].link = "l_foot".into();
         assert!(matches!(
-            import(BIPED12, &no_box, None, &TEST_CAPS),
+            import(BIPED12, &no_box, None, &TEST_CAPS, &UrdfOptions::default()),
             Err(UrdfError::Foot { index: 0, field: "sole_polygon_m", .. })
         ));
     }
@@ -905,7 +954,7 @@ mod tests {
             let text = BIPED12.replacen(from, to, 1);
             assert_ne!(text, BIPED12);
             let line = line_of(&text, to) - up;
-            match import(&text, &feet(), None, &TEST_CAPS) {
+            match import(&text, &feet(), None, &TEST_CAPS, &UrdfOptions::default()) {
                 Err(UrdfError::Parse(m)) => {
                     assert!(m.starts_with(&format!("line {line} column ")), "{to}: {m}");
                     for e in &expected {
@@ -926,13 +975,13 @@ mod tests {
                     <collision><geometry><box size=\"not a box\"/></geometry></collision><gazebo><x/></gazebo>";
         let text = BIPED12.replace("<link name=\"l_thigh\">", &format!("<link name=\"l_thigh\">{junk}"));
         assert_ne!(text, BIPED12);
-        let (a, _) = import(&text, &feet(), None, &TEST_CAPS).unwrap();
-        let (b, _) = import(BIPED12, &feet(), None, &TEST_CAPS).unwrap();
+        let (a, _) = import(&text, &feet(), None, &TEST_CAPS, &UrdfOptions::default()).unwrap();
+        let (b, _) = import(BIPED12, &feet(), None, &TEST_CAPS, &UrdfOptions::default()).unwrap();
         assert_eq!(a, b);
         // A foot link's collision box is read, and a broken one is an error at its line.
         let broken = BIPED12.replacen("<box size=\"0.22 0.1 0.01\"/>", "<box size=\"0.22 0.1\"/>", 1);
         assert_ne!(broken, BIPED12);
-        match import(&broken, &feet(), None, &TEST_CAPS) {
+        match import(&broken, &feet(), None, &TEST_CAPS, &UrdfOptions::default()) {
             Err(UrdfError::Parse(m)) => assert!(m.contains("<box>") && m.contains("size=\"0.22 0.1\""), "{m}"),
             other => panic!("{other:?}"),
         }
@@ -948,8 +997,8 @@ mod tests {
             1,
         );
         assert_ne!(text, BIPED12);
-        let (model, warnings) = import(&text, &feet(), None, &TEST_CAPS).unwrap();
-        assert_eq!(model, import(BIPED12, &feet(), None, &TEST_CAPS).unwrap().0);
+        let (model, warnings) = import(&text, &feet(), None, &TEST_CAPS, &UrdfOptions::default()).unwrap();
+        assert_eq!(model, import(BIPED12, &feet(), None, &TEST_CAPS, &UrdfOptions::default()).unwrap().0);
         assert!(warnings.iter().any(|w| w.contains("'imu_mount' is fixed") && w.contains("ignored")), "{warnings:?}");
     }
 
@@ -968,6 +1017,57 @@ mod tests {
                 * Rotation3::from_axis_angle(&Vector3::x_axis(), r);
             let ours = rpy_rotation(rpy).to_rotation_matrix();
             assert!((ours.matrix() - product.matrix()).abs().max() < 1e-15, "{rpy:?}");
+        }
+    }
+
+    /// An inertia outside the triangle inequality (l_shank: 0.0015 + 0.012
+    /// < 0.03 by 0.0165) is kept with a warning by default, repaired on
+    /// request (the nearest valid moments, 0.007, 0.0175 and 0.0245: the
+    /// excess shared out by thirds, 1e-15 for the eigendecomposition's
+    /// round-off) and refused by `strict`, at its line.
+    #[test]
+    fn an_unphysical_inertia_is_kept_repaired_or_refused() {
+        let bad = "<inertia ixx=\"0.03\" iyy=\"0.012\" izz=\"0.0015\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>";
+        let text = BIPED12.replacen(
+            "<inertia ixx=\"0.012\" iyy=\"0.012\" izz=\"0.0015\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/>",
+            bad,
+            1,
+        );
+        assert_ne!(text, BIPED12);
+        let shank = |m: &Model| m.bodies()[m.body_index("l_shank").unwrap()].inertia;
+        let with = |inertia| UrdfOptions { inertia };
+
+        let (kept, warnings) = import(&text, &feet(), None, &TEST_CAPS, &with(InertiaPolicy::Keep)).unwrap();
+        assert_eq!(shank(&kept), Matrix3::from_diagonal(&Vector3::new(0.03, 0.012, 0.0015)));
+        let w: Vec<_> = warnings.iter().filter(|w| w.contains("'l_shank'")).collect();
+        assert!(
+            w.len() == 1
+                && w[0].contains("triangle")
+                && w[0].contains("by 1.650e-2 kg·m² (55.00 % of I₃)")
+                && w[0].contains("kept"),
+            "{w:?}"
+        );
+        assert_eq!(import(&text, &feet(), None, &TEST_CAPS, &UrdfOptions::default()).unwrap(), (kept, warnings));
+
+        let (repaired, warnings) = import(&text, &feet(), None, &TEST_CAPS, &with(InertiaPolicy::Repair)).unwrap();
+        let expected = Matrix3::from_diagonal(&Vector3::new(0.0245, 0.0175, 0.007));
+        assert!((shank(&repaired) - expected).abs().max() < 1e-15, "{}", shank(&repaired));
+        assert!(warnings.iter().any(|w| w.contains("'l_shank'") && w.contains("repaired")), "{warnings:?}");
+
+        let line = text[..text.find(bad).unwrap()].matches('\n').count() + 1 - 4;
+        match import(&text, &feet(), None, &TEST_CAPS, &with(InertiaPolicy::Strict)) {
+            Err(UrdfError::Unsupported(m)) => {
+                assert!(m.starts_with(&format!("line {line} column 3: <link name=\"l_shank\">")), "{m}");
+                assert!(m.contains("triangle"), "{m}");
+            }
+            other => panic!("{other:?}"),
+        }
+        // A valid URDF imports the same under every policy, with no warning about inertia.
+        let (plain, _) = import(BIPED12, &feet(), None, &TEST_CAPS, &UrdfOptions::default()).unwrap();
+        for p in [InertiaPolicy::Keep, InertiaPolicy::Repair, InertiaPolicy::Strict] {
+            let (m, w) = import(BIPED12, &feet(), None, &TEST_CAPS, &with(p)).unwrap();
+            assert_eq!(m, plain, "{p:?}");
+            assert!(!w.iter().any(|w| w.contains("inertia")), "{w:?}");
         }
     }
 
@@ -994,7 +1094,10 @@ mod tests {
         // The finding's crasher (4,000 levels, which overflowed the stack in
         // the URDF parser of the time) is refused by the import itself, with no parser run.
         let crasher = robot(&format!("{}{}", "<x>".repeat(4000), "</x>".repeat(4000)));
-        assert!(matches!(import(&crasher, &feet(), None, &TEST_CAPS), Err(UrdfError::TooLarge(_))));
+        assert!(matches!(
+            import(&crasher, &feet(), None, &TEST_CAPS, &UrdfOptions::default()),
+            Err(UrdfError::TooLarge(_))
+        ));
         // Self-closing elements do not nest.
         assert_eq!(scan(&robot(&"<x/>".repeat(100)), &TEST_CAPS), Ok(()));
     }
@@ -1056,7 +1159,7 @@ mod tests {
             );
         }
         star += "</robot>";
-        match import(&star, &[], None, &TEST_CAPS) {
+        match import(&star, &[], None, &TEST_CAPS, &UrdfOptions::default()) {
             Err(UrdfError::TooLarge(m)) => assert!(m.starts_with("300 moving links"), "{m}"),
             other => panic!("{other:?}"),
         }
