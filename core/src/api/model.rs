@@ -69,10 +69,25 @@ impl Origin {
         Isometry3::from_parts(Translation3::from(Vector3::from(self.xyz_m)), UnitQuaternion::from_euler_angles(r, p, y))
     }
 
-    /// The origin of a transform.
+    /// The origin of a transform: its rotation as URDF's rpy,
+    /// `R = Rz(yaw)·Ry(pitch)·Rx(roll)`, extracted so that
+    /// [`Origin::to_isometry`] gives the rotation back to round-off even
+    /// next to pitch = ±π/2, where roll and yaw are ill-conditioned: yaw is
+    /// `atan2(R₁₀, R₀₀)`, pitch `atan2(−R₂₀, √(R₀₀² + R₁₀²))`, and roll is
+    /// taken from `Rz(yaw)ᵀ R` (its second row is `(0, cos roll, −sin roll)`),
+    /// so that whatever digits yaw loses there, roll makes up for. (Reading
+    /// each angle on its own, as `euler_angles()` does, lost 1e-11 on
+    /// iCub's joint origins.)
     pub fn from_isometry(iso: &Isometry3<f64>) -> Origin {
-        let (r, p, y) = iso.rotation.euler_angles();
-        Origin { xyz_m: iso.translation.vector.into(), rpy_rad: [r, p, y] }
+        let r = iso.rotation.to_rotation_matrix();
+        let m = r.matrix();
+        let yaw = m[(1, 0)].atan2(m[(0, 0)]);
+        let pitch = (-m[(2, 0)]).atan2(m[(0, 0)].hypot(m[(1, 0)]));
+        let (sy, cy) = yaw.sin_cos();
+        // Second row of Rz(yaw)ᵀ R.
+        let (m11, m12) = (-sy * m[(0, 1)] + cy * m[(1, 1)], -sy * m[(0, 2)] + cy * m[(1, 2)]);
+        let roll = (-m12).atan2(m11);
+        Origin { xyz_m: iso.translation.vector.into(), rpy_rad: [roll, pitch, yaw] }
     }
 }
 
@@ -522,6 +537,33 @@ mod tests {
             }
             assert_eq!(original.feet(), rebuilt.feet());
         }
+    }
+
+    /// rpy → rotation → rpy → rotation gives the rotation back to 1e-15
+    /// (round-off of a few products of sines), also within 1e-12 of
+    /// pitch = ±π/2 and on it, where the angles themselves are not unique.
+    #[test]
+    fn origins_round_trip_to_round_off_even_near_gimbal_lock() {
+        let h = std::f64::consts::FRAC_PI_2;
+        let mut worst: f64 = 0.0;
+        for k in 0..2000 {
+            let t = k as f64;
+            let near = [0.0, 1e-3, 1e-6, 1e-9, 1e-12, 0.0][k % 6];
+            let pitch = match k % 3 {
+                0 => 1.5 * (0.37 * t).sin(),
+                1 => h - near * (t * 0.7).cos(),
+                _ => -h + near * (t * 1.3).sin(),
+            };
+            let o =
+                Origin { xyz_m: [0.1, -0.2, 0.3], rpy_rad: [3.0 * (0.11 * t).sin(), pitch, 3.1 * (0.23 * t).cos()] };
+            let iso = o.to_isometry();
+            let back = Origin::from_isometry(&iso).to_isometry();
+            let e =
+                (back.rotation.to_rotation_matrix().matrix() - iso.rotation.to_rotation_matrix().matrix()).abs().max();
+            worst = worst.max(e);
+            assert_eq!(back.translation, iso.translation);
+        }
+        assert!(worst < 1e-15, "worst {worst:e}");
     }
 
     #[test]
