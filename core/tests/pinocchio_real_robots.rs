@@ -206,3 +206,35 @@ fn every_imported_humanoid_agrees_with_pinocchio() {
     println!("{}", table.join("\n"));
     assert_eq!(compared, 16, "every file Pinocchio reads is compared");
 }
+
+/// Mimic joints (Pinocchio 3+'s: no coordinate of their own, Jacobian
+/// columns and torques folded onto the source): `tests/data/biped12_mimic.urdf`
+/// has a revolute, an unaligned revolute and a prismatic mimic joint on arms
+/// (the example-robot-data files with mimic joints Pinocchio 4.1.0 refuses:
+/// a mimic declared before its source, Talos's and Romeo's grippers). Same
+/// comparisons and tolerance, on the imported and the wire model.
+#[test]
+fn mimic_joints_agree_with_pinocchio() {
+    let root = repo();
+    let reference: Value = serde_json::from_str(
+        &std::fs::read_to_string(root.join("tests/reference/pinocchio_biped12_mimic.json")).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(reference["pinocchio_version"], "4.1.0");
+    assert_eq!(reference["mimic_joints"].as_array().unwrap().len(), 3);
+    let text = std::fs::read_to_string(root.join("tests/data/biped12_mimic.urdf")).unwrap();
+    let feet = [(Side::Left, "l_sole"), (Side::Right, "r_sole")].map(|(side, link)| UrdfFoot {
+        side,
+        link: link.into(),
+        sole: None,
+    });
+    let (model, _) = import(&text, &feet, None, &URDF_CAPS, &UrdfOptions::default()).unwrap();
+    assert_eq!((model.nq(), model.moving_joints().len()), (14, 17));
+    let wire: RobotModel =
+        serde_json::from_str(&serde_json::to_string(&RobotModel::from_model(&model)).unwrap()).unwrap();
+    let wired = wire.to_model("/robot/model").unwrap();
+    assert_eq!(wired.nq(), 14);
+    let worst = compare("biped12_mimic", &model, &reference);
+    let worst_wire = compare("biped12_mimic (wire)", &wired, &reference);
+    println!("biped12_mimic: max relative error (imported | wire): {worst:?} | {worst_wire:?}");
+}

@@ -70,8 +70,7 @@ fn robots() -> Vec<Robot> {
 
 /// Files that the import still rejects, each with a piece of its error:
 /// the list only shrinks (a listed file that imports fails the test too).
-const STILL_REJECTED: &[(&str, &str)] =
-    &[("talos_full_v2", "mimic"), ("talos_full_v2_box", "mimic"), ("romeo", "mimic"), ("alex_psyonic_hands", "mimic")];
+const STILL_REJECTED: &[(&str, &str)] = &[];
 
 #[test]
 fn every_humanoid_of_example_robot_data_imports() {

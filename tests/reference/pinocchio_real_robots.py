@@ -7,7 +7,8 @@ For every URDF of ``tests/data/example-robot-data.json`` (fetched by
 configurations with random base orientations, the centre of mass, the CoM
 Jacobian, fixed-base RNEA and free-flyer RNEA, as Pinocchio's own URDF parser
 reads the file (``mimic=True``: Pinocchio 3+'s mimic joints, which have no
-coordinate of their own). ``core/tests/pinocchio_real_robots.rs`` compares
+coordinate of their own). The same for ``tests/data/biped12_mimic.urdf`` (mimic joints Pinocchio
+reads) in ``pinocchio_biped12_mimic.json``. ``core/tests/pinocchio_real_robots.rs`` compares
 gaitlab with them; the Rust tests read the committed JSON and never need
 Python.
 
@@ -202,6 +203,29 @@ def main() -> None:
         }
         (out_dir / f"{f['name']}.json").write_text(json.dumps(out, separators=(",", ":")) + "\n")
         print(f["name"], len(ids), "joints,", len(out["mimic_joints"]), "mimic")
+    mimic_biped()
+
+
+def mimic_biped() -> None:
+    """tests/data/biped12_mimic.urdf: biped12 with arms on mimic joints (a
+    revolute, an unaligned revolute and a prismatic one), which Pinocchio
+    4.1.0 reads (the example-robot-data files with mimic joints it refuses)."""
+    path = ROOT / "tests/data/biped12_mimic.urdf"
+    model = load(path)
+    ids = independent(model)
+    rng = np.random.default_rng(7)
+    out = {
+        "description": "Pinocchio's CoM, CoM Jacobian and RNEA on tests/data/biped12_mimic.urdf "
+        "(tests/reference/pinocchio_real_robots.py; conventions in its header)",
+        "pinocchio_version": pin.__version__,
+        "gravity": G,
+        "mass": float(sum(model.inertias[i].mass for i in range(model.njoints))),
+        "joint_names": [model.names[i] for i in ids],
+        "mimic_joints": [model.names[i] for i in range(2, model.njoints) if i not in ids],
+        "cases": [case(rng, model, ids) for _ in range(CASES)],
+    }
+    (HERE / "pinocchio_biped12_mimic.json").write_text(json.dumps(out, separators=(",", ":")) + "\n")
+    print("biped12_mimic", len(ids), "joints,", len(out["mimic_joints"]), "mimic")
 
 
 if __name__ == "__main__":

@@ -11,8 +11,8 @@
 use super::limits::{MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES};
 use super::problem::{FieldError, Problem, ProblemKind};
 use crate::model::{
-    FootSpec, FrameSpec, JointKind, JointLimits, JointSpec, LinkSpec, Model, ModelBuilder, ModelItem, ModelProblem,
-    Side,
+    FootSpec, FrameSpec, JointKind, JointLimits, JointSpec, LinkSpec, MimicSpec, Model, ModelBuilder, ModelItem,
+    ModelProblem, Side,
 };
 use nalgebra::{Isometry3, Matrix3, Point2, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -214,6 +214,37 @@ pub struct Joint {
     /// Position, velocity and effort limits.
     #[serde(default)]
     pub limits: Limits,
+    /// This joint follows another (URDF's `<mimic>`): it has no position
+    /// of its own, and operations take and report only the joints it does
+    /// not mimic. Absent: an independent joint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mimic: Option<Mimic>,
+}
+
+/// A mimic joint's law: `q = multiplier · q_joint + offset` (a chain of
+/// mimics is resolved to the independent joint at its end).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct Mimic {
+    /// The joint followed.
+    pub joint: String,
+    /// Multiplier.
+    #[serde(default = "one")]
+    #[cfg_attr(feature = "openapi", schema(default = one))]
+    pub multiplier: f64,
+    /// Offset (rad | m).
+    #[serde(default = "zero")]
+    #[cfg_attr(feature = "openapi", schema(default = zero))]
+    pub offset: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn zero() -> f64 {
+    0.0
 }
 
 /// A named frame fixed to a link.
@@ -398,6 +429,14 @@ impl RobotModel {
                     effort: j.limits.effort,
                 },
             });
+            if let Some(m) = &j.mimic {
+                b.mimic(MimicSpec {
+                    joint: j.name.clone(),
+                    source: m.joint.clone(),
+                    multiplier: m.multiplier,
+                    offset: m.offset,
+                });
+            }
         }
         for f in &self.frames {
             b.frame(FrameSpec { name: f.name.clone(), link: f.link.clone(), placement: f.origin.to_isometry() });
@@ -432,9 +471,10 @@ impl RobotModel {
                 })
                 .collect(),
             joints: model
-                .joints()
+                .moving_joints()
                 .iter()
-                .map(|j| Joint {
+                .enumerate()
+                .map(|(m, j)| Joint {
                     name: j.name.clone(),
                     joint_type: j.kind.into(),
                     parent_link: bodies[j.parent].name.clone(),
@@ -447,6 +487,14 @@ impl RobotModel {
                         velocity: j.limits.velocity,
                         effort: j.limits.effort,
                     },
+                    mimic: model.is_mimic(m).then(|| {
+                        let c = model.coordinate(m);
+                        Mimic {
+                            joint: model.joints()[c.index].name.clone(),
+                            multiplier: c.multiplier,
+                            offset: c.offset,
+                        }
+                    }),
                 })
                 .collect(),
             frames: model

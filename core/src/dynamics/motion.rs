@@ -193,16 +193,18 @@ pub fn forward_motion(
     motion.angular_acceleration[0] = base.angular_acceleration;
     motion.origin_velocity[0] = base.linear_velocity;
     motion.origin_acceleration[0] = base.linear_acceleration;
-    for (j, joint) in model.joints().iter().enumerate() {
+    for (m, joint) in model.moving_joints().iter().enumerate() {
         let (b, p) = (joint.child, joint.parent);
+        // A mimic joint moves at `multiplier` times its source's rate.
+        let c = model.coordinate(m);
         let placement = &data.body_placements[b];
         let axis = placement.rotation * joint.axis.into_inner();
         let r = placement.translation.vector - data.body_placements[p].translation.vector;
         let (w, wd) = (motion.angular_velocity[p], motion.angular_acceleration[p]);
         let transport = wd.cross(&r) + w.cross(&w.cross(&r));
         let (v, a) = (motion.origin_velocity[p] + w.cross(&r), motion.origin_acceleration[p] + transport);
-        let joint_rate = axis * qd[j];
-        let joint_acc = axis * qdd[j];
+        let joint_rate = axis * (c.multiplier * qd[c.index]);
+        let joint_acc = axis * (c.multiplier * qdd[c.index]);
         match joint.kind {
             JointKind::Revolute => {
                 motion.angular_velocity[b] = w + joint_rate;

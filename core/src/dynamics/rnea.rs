@@ -232,15 +232,21 @@ pub fn rnea_backward(
         rnea.joint_force[frame.body] -= e.force;
         rnea.joint_moment[frame.body] -= e.moment + p.cross(&e.force);
     }
-    for (j, joint) in model.joints().iter().enumerate().rev() {
+    // Each moving joint's projected torque goes to its coordinate, a mimic
+    // joint's times its multiplier (τ_source += multiplier · τ_mimic,
+    // Pinocchio 3 mimic joints).
+    tau_out.fill(0.0);
+    for (m, joint) in model.moving_joints().iter().enumerate().rev() {
         let (b, p) = (joint.child, joint.parent);
+        let c = model.coordinate(m);
         let placement = &data.body_placements[b];
         let axis = placement.rotation * joint.axis.into_inner();
         let (f, n) = (rnea.joint_force[b], rnea.joint_moment[b]);
-        tau_out[j] = match joint.kind {
-            JointKind::Revolute => axis.dot(&(n - (placement.translation.vector - o0).cross(&f))),
-            JointKind::Prismatic => axis.dot(&f),
-        };
+        tau_out[c.index] += c.multiplier
+            * match joint.kind {
+                JointKind::Revolute => axis.dot(&(n - (placement.translation.vector - o0).cross(&f))),
+                JointKind::Prismatic => axis.dot(&f),
+            };
         rnea.joint_force[p] += f;
         rnea.joint_moment[p] += n;
     }

@@ -166,7 +166,8 @@ fn leg_geometry(model: &Model) -> LegGeometry {
     for (i, side) in Side::BOTH.into_iter().enumerate() {
         let (Some(leg), Some(foot)) = (model.leg(side), model.foot(side)) else { continue };
         let sole = data.frame_placement(model, foot.sole_frame).translation.vector;
-        let hip = leg.joints.first().map_or(sole, |&j| data.body_placements[j + 1].translation.vector);
+        let hip =
+            leg.joints.first().map_or(sole, |&j| data.body_placements[model.joints()[j].child].translation.vector);
         hips[i] = nalgebra::Point3::from(hip);
         length[i] = (hip - sole).norm();
         sole_z = sole_z.min(sole.z);

@@ -10,7 +10,10 @@
 //! - base angular columns: `ω × (c − p₀)`, i.e. `−[c − p₀]×`;
 //! - revolute joint j with world axis `a` through the child frame origin
 //!   `p`: only its subtree moves, so the column is `(M_s / M) a × (c_s − p)`;
-//! - prismatic joint: `(M_s / M) a`.
+//! - prismatic joint: `(M_s / M) a`;
+//! - a mimic joint's column, times its multiplier, is added to its
+//!   source's (`J_source += multiplier · J_mimic`, Pinocchio 3 mimic
+//!   joints), as `q̇_mimic = multiplier · q̇_source`.
 //!
 //! Units: m per (m/s), m per rad. Tested against central finite
 //! differences of [`center_of_mass`].
@@ -47,8 +50,10 @@ pub fn com_jacobian(model: &Model, data: &mut Data) {
     let jac = &mut data.com_jacobian;
     jac.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
     jac.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-r.cross_matrix()));
-    for (j, joint) in model.joints().iter().enumerate() {
+    jac.columns_mut(6, model.nq()).fill(0.0);
+    for (m, joint) in model.moving_joints().iter().enumerate() {
         let b = joint.child;
+        let c = model.coordinate(m);
         let placement = &data.body_placements[b];
         let axis = placement.rotation * joint.axis.into_inner();
         let column = match joint.kind {
@@ -58,7 +63,8 @@ pub fn com_jacobian(model: &Model, data: &mut Data) {
             }
             JointKind::Prismatic => axis * (data.subtree_mass[b] / total),
         };
-        jac.fixed_view_mut::<3, 1>(0, 6 + j).copy_from(&column);
+        let mut target = jac.fixed_view_mut::<3, 1>(0, 6 + c.index);
+        target += column * c.multiplier;
     }
 }
 

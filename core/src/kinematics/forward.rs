@@ -4,7 +4,9 @@
 //! `oMb = oM_parent · placement_j · motion_j(q_j)` for its parent joint j,
 //! in one pass from the base outwards (bodies are topologically ordered).
 //! The motion is `Rot(axis, q)` for a revolute joint and
-//! `Trans(axis · q)` for a prismatic one. Positions in metres, angles in
+//! `Trans(axis · q)` for a prismatic one. Every moving joint is placed, a
+//! mimic joint at its expanded position `multiplier · q[source] + offset`
+//! (Pinocchio 3 mimic joints; [`crate::model`]). Positions in metres, angles in
 //! radians. Results land in [`Data::body_placements`] and
 //! [`Data::body_coms`]; nothing is allocated.
 
@@ -36,9 +38,10 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, base: &Isometry3<f64>,
     let bodies = model.bodies();
     data.body_placements[0] = *base;
     data.body_coms[0] = base * Point3::from(bodies[0].com);
-    for (j, joint) in model.joints().iter().enumerate() {
+    for (m, joint) in model.moving_joints().iter().enumerate() {
         let b = joint.child;
-        let placement = data.body_placements[joint.parent] * joint.placement * joint_motion(joint, q[j]);
+        let position = model.coordinate(m).position(q);
+        let placement = data.body_placements[joint.parent] * joint.placement * joint_motion(joint, position);
         data.body_placements[b] = placement;
         data.body_coms[b] = placement * Point3::from(bodies[b].com);
     }

@@ -12,7 +12,9 @@
 //! - revolute joint j on the path from the base to b, world axis `a` through
 //!   its child frame origin `o`: `[a × (p − o); a]`;
 //! - prismatic joint on the path: `[a; 0]`;
-//! - every other joint: 0 (it does not move the frame).
+//! - every other joint: 0 (it does not move the frame);
+//! - a mimic joint's column, times its multiplier, is added to its
+//!   source's (Pinocchio 3 mimic joints).
 //!
 //! Units: m/(m/s) and rad/(rad/s) (dimensionless) for the base linear and
 //! angular columns, m/rad and rad/rad for a revolute joint, m/m for a
@@ -40,18 +42,21 @@ pub fn frame_jacobian_to(model: &Model, data: &Data, frame: usize, out: &mut Mat
     let r = p - data.body_placements[0].translation.vector;
     out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-r.cross_matrix()));
     out.fixed_view_mut::<3, 3>(3, 3).copy_from(&Matrix3::identity());
-    let joints = model.joints();
+    let joints = model.moving_joints();
     let mut body = f.body;
-    while let Some(j) = model.parent_joint(body) {
-        let joint = &joints[j];
+    while let Some(m) = model.parent_joint(body) {
+        let joint = &joints[m];
+        let c = model.coordinate(m);
         let placement = &data.body_placements[joint.child];
         let axis = placement.rotation * joint.axis.into_inner();
         let (linear, angular) = match joint.kind {
             JointKind::Revolute => (axis.cross(&(p - placement.translation.vector)), axis),
             JointKind::Prismatic => (axis, Vector3::zeros()),
         };
-        out.fixed_view_mut::<3, 1>(0, 6 + j).copy_from(&linear);
-        out.fixed_view_mut::<3, 1>(3, 6 + j).copy_from(&angular);
+        let mut target = out.fixed_view_mut::<3, 1>(0, 6 + c.index);
+        target += linear * c.multiplier;
+        let mut target = out.fixed_view_mut::<3, 1>(3, 6 + c.index);
+        target += angular * c.multiplier;
         body = joint.parent;
     }
 }
@@ -60,7 +65,9 @@ pub fn frame_jacobian_to(model: &Model, data: &Data, frame: usize, out: &mut Mat
 /// in that order, into `out` (6 × `joints.len()`, e.g. a stack `Matrix6` for
 /// a six-joint leg): the hot path of the CoM IK, which needs a leg's square
 /// block and nothing else. A joint not on the path from the base to the
-/// frame's body gets a zero column.
+/// frame's body gets a zero column. The joints are independent joints
+/// (indices into [`Model::joints`]) on a path with no mimic joint (a leg's:
+/// the model builder refuses mimic joints on legs).
 ///
 /// # Panics
 /// If `frame` or a joint index is out of range, or `out` has not

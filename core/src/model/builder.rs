@@ -18,7 +18,7 @@
 //! the joints on the path from the base to the foot's body.
 
 use super::inertia::{InertiaPolicy, inertia_problem, repair_inertia};
-use super::{Body, Foot, Frame, Joint, JointKind, JointLimits, Leg, Model, Side};
+use super::{Body, Coordinate, Foot, Frame, Joint, JointKind, JointLimits, Leg, Model, Side};
 use crate::stability::polygon::{is_strictly_convex_ccw, signed_area};
 use nalgebra::{Isometry3, Matrix3, Point2, Unit, Vector3};
 use std::collections::{HashMap, HashSet};
@@ -42,6 +42,20 @@ pub struct LinkSpec {
     pub com: Vector3<f64>,
     /// Inertia about the centre of mass in the link frame \[kg·m²\].
     pub inertia: Matrix3<f64>,
+}
+
+/// A mimic joint: `joint` follows `source`, `q = multiplier · q_source +
+/// offset` (URDF's `<mimic>`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MimicSpec {
+    /// The joint that follows (a joint of the specification).
+    pub joint: String,
+    /// The joint it follows (itself possibly a mimic: chains are resolved).
+    pub source: String,
+    /// Multiplier.
+    pub multiplier: f64,
+    /// Offset \[rad | m\].
+    pub offset: f64,
 }
 
 /// A joint to add, connecting two links by name.
@@ -128,6 +142,7 @@ pub struct ModelBuilder {
     joints: Vec<JointSpec>,
     frames: Vec<FrameSpec>,
     feet: Vec<FootSpec>,
+    mimics: Vec<MimicSpec>,
     inertia: InertiaPolicy,
 }
 
@@ -156,6 +171,12 @@ impl ModelBuilder {
     /// Adds a joint.
     pub fn joint(&mut self, joint: JointSpec) -> &mut Self {
         self.joints.push(joint);
+        self
+    }
+
+    /// Makes a joint follow another (see [`MimicSpec`]).
+    pub fn mimic(&mut self, mimic: MimicSpec) -> &mut Self {
+        self.mimics.push(mimic);
         self
     }
 
@@ -304,6 +325,8 @@ impl ModelBuilder {
             }
         }
 
+        let mimic_of = self.resolve_mimics(&mut report);
+
         // Frames and feet.
         for (i, f) in self.frames.iter().enumerate() {
             if !link_index.contains_key(f.link.as_str()) {
@@ -324,6 +347,29 @@ impl ModelBuilder {
             }
             if !is_finite_isometry(&f.placement) {
                 report(item, "sole_origin", format!("{} foot: sole origin is not finite", f.side.name()));
+            }
+            // A leg is driven joint by joint (leg IK): no mimic on it.
+            let mut link = link_index.get(f.link.as_str()).copied();
+            let mut steps = 0;
+            while let Some(j) = link.and_then(|l| parent_joint[l]) {
+                if let Some(m) = &mimic_of[j] {
+                    report(
+                        item,
+                        "link",
+                        format!(
+                            "{} foot: joint '{}' on the leg mimics joint '{}'; a leg's joints must be independent",
+                            f.side.name(),
+                            self.joints[j].name,
+                            self.joints[m.index].name
+                        ),
+                    );
+                    break;
+                }
+                link = link_index.get(self.joints[j].parent.as_str()).copied();
+                steps += 1;
+                if steps > self.joints.len() {
+                    break; // a cycle, reported above
+                }
             }
             match sole_polygon(&f.polygon) {
                 Ok(p) => polygons.push(p),
@@ -351,7 +397,71 @@ impl ModelBuilder {
         if !problems.is_empty() {
             return Err(problems);
         }
-        Ok(self.assemble(&order, &parent_joint, &link_index, polygons, total_mass))
+        Ok(self.assemble(&order, &parent_joint, &link_index, &mimic_of, polygons, total_mass))
+    }
+
+    /// Each joint's mimic, resolved to the independent joint at the end of
+    /// its chain: `(index of that joint spec, multiplier, offset)` in a
+    /// [`Coordinate`] whose `index` is a joint-spec index.
+    fn resolve_mimics(&self, report: &mut impl FnMut(ModelItem, &'static str, String)) -> Vec<Option<Coordinate>> {
+        let index: HashMap<&str, usize> = self.joints.iter().enumerate().map(|(j, s)| (s.name.as_str(), j)).collect();
+        let mut direct: Vec<Option<(usize, f64, f64)>> = vec![None; self.joints.len()];
+        for m in &self.mimics {
+            let Some(&j) = index.get(m.joint.as_str()) else {
+                report(ModelItem::Model, "joints", format!("mimic: joint '{}' does not exist", m.joint));
+                continue;
+            };
+            let item = ModelItem::Joint(j);
+            let Some(&s) = index.get(m.source.as_str()) else {
+                report(item, "mimic", format!("joint '{}' mimics joint '{}', which does not exist", m.joint, m.source));
+                continue;
+            };
+            if !m.multiplier.is_finite() || !m.offset.is_finite() {
+                report(item, "mimic", format!("joint '{}': mimic multiplier and offset must be finite", m.joint));
+            } else if direct[j].is_some() {
+                report(item, "mimic", format!("joint '{}' mimics more than one joint", m.joint));
+            } else {
+                direct[j] = Some((s, m.multiplier, m.offset));
+            }
+        }
+        let mut resolved = vec![None; self.joints.len()];
+        for j in 0..self.joints.len() {
+            let Some(first) = direct[j] else { continue };
+            // q_j = a · q_s + b, q_s = a' · q_t + b'  ⇒  q_j = (a a') q_t + (a b' + b).
+            let (mut source, mut multiplier, mut offset) = first;
+            let mut steps = 0;
+            while let Some((next, a, b)) = direct[source] {
+                offset += multiplier * b;
+                multiplier *= a;
+                source = next;
+                steps += 1;
+                if steps > self.joints.len() {
+                    break;
+                }
+            }
+            if steps > self.joints.len() || source == j {
+                report(
+                    ModelItem::Joint(j),
+                    "mimic",
+                    format!(
+                        "joint '{}' is in a cycle of mimic joints; a chain must end at an independent joint",
+                        self.joints[j].name
+                    ),
+                );
+            } else if self.joints[source].kind != self.joints[j].kind {
+                report(
+                    ModelItem::Joint(j),
+                    "mimic",
+                    format!(
+                        "joint '{}' mimics joint '{}' of another kind (revolute and prismatic)",
+                        self.joints[j].name, self.joints[source].name
+                    ),
+                );
+            } else {
+                resolved[j] = Some(Coordinate { index: source, multiplier, offset });
+            }
+        }
+        resolved
     }
 
     /// Puts a validated specification together in depth-first order.
@@ -360,6 +470,7 @@ impl ModelBuilder {
         order: &[usize],
         parent_joint: &[Option<usize>],
         link_index: &HashMap<&str, usize>,
+        mimic_of: &[Option<Coordinate>],
         polygons: Vec<Vec<Point2<f64>>>,
         total_mass: f64,
     ) -> Model {
@@ -369,11 +480,13 @@ impl ModelBuilder {
         }
         let mut bodies = Vec::with_capacity(order.len());
         let mut joints = Vec::with_capacity(order.len().saturating_sub(1));
+        let mut spec_of_moving = Vec::with_capacity(order.len().saturating_sub(1));
         for (b, &l) in order.iter().enumerate() {
             let spec = &self.links[l];
             let parent = parent_joint[l].map(|j| {
                 let js = &self.joints[j];
                 let p = body_of_link[link_index[js.parent.as_str()]];
+                spec_of_moving.push(j);
                 joints.push(Joint {
                     name: js.name.clone(),
                     kind: js.kind,
@@ -427,8 +540,30 @@ impl ModelBuilder {
                 path.reverse();
                 Leg { side: foot.side, joints: path }
             })
+            .collect::<Vec<Leg>>();
+        // The independent joints in body order, and each moving joint's coordinate.
+        let moving = joints;
+        let mut coordinate_of_spec = vec![usize::MAX; self.joints.len()];
+        let mut joints = Vec::with_capacity(moving.len());
+        for (m, joint) in moving.iter().enumerate() {
+            if mimic_of[spec_of_moving[m]].is_none() {
+                coordinate_of_spec[spec_of_moving[m]] = joints.len();
+                joints.push(joint.clone());
+            }
+        }
+        let coordinates: Vec<Coordinate> = spec_of_moving
+            .iter()
+            .map(|&j| match mimic_of[j] {
+                None => Coordinate { index: coordinate_of_spec[j], multiplier: 1.0, offset: 0.0 },
+                Some(c) => Coordinate { index: coordinate_of_spec[c.index], ..c },
+            })
             .collect();
-        Model { name: self.name.clone(), bodies, joints, frames, feet, legs, total_mass }
+        // Leg joints are independent (checked): their coordinates.
+        let legs = legs
+            .into_iter()
+            .map(|leg: Leg| Leg { side: leg.side, joints: leg.joints.iter().map(|&m| coordinates[m].index).collect() })
+            .collect();
+        Model { name: self.name.clone(), bodies, joints, moving, coordinates, frames, feet, legs, total_mass }
     }
 }
 
@@ -567,6 +702,61 @@ mod tests {
         assert_eq!(m.leg(Side::Left).unwrap().joints, vec![0]);
         assert_eq!(m.leg(Side::Right).unwrap().joints, vec![1]);
         assert_eq!(m.total_mass(), 4.0);
+    }
+
+    fn mimic(joint: &str, source: &str) -> MimicSpec {
+        MimicSpec { joint: joint.into(), source: source.into(), multiplier: 0.5, offset: 0.1 }
+    }
+
+    /// Arms on the base: `a2` mimics `a1` (a chain: `a3` mimics `a2`). The
+    /// coordinates are the independent joints only; legs keep theirs, in
+    /// body order after the mimics are taken out.
+    #[test]
+    fn mimic_joints_have_no_coordinate_and_chains_resolve() {
+        let mut b = biped();
+        for a in ["a1", "a2", "a3"] {
+            b.link(link(a, 0.5));
+        }
+        b.joint(joint("arm1", "base", "a1")).joint(joint("arm2", "base", "a2")).joint(joint("arm3", "a2", "a3"));
+        b.mimic(mimic("arm2", "arm1")).mimic(mimic("arm3", "arm2"));
+        let m = b.build().unwrap();
+        assert_eq!(m.nq(), 3);
+        assert_eq!(m.joints().iter().map(|j| j.name.as_str()).collect::<Vec<_>>(), ["l_hip", "r_hip", "arm1"]);
+        assert_eq!(m.moving_joints().len(), 5);
+        let arm3 = m.moving_joints().iter().position(|j| j.name == "arm3").unwrap();
+        // q3 = 0.5 (0.5 q1 + 0.1) + 0.1 = 0.25 q1 + 0.15.
+        let c = m.coordinate(arm3);
+        assert_eq!((c.index, c.multiplier), (2, 0.25));
+        assert!((c.offset - 0.15).abs() < 1e-15, "{c:?}");
+        assert_eq!(m.leg(Side::Right).unwrap().joints, vec![1]);
+    }
+
+    #[test]
+    fn mimic_cycles_legs_unknown_joints_and_kinds_are_reported() {
+        let mut b = biped();
+        b.link(link("a1", 0.5)).link(link("a2", 0.5)).link(link("s", 0.5));
+        b.joint(joint("arm1", "base", "a1")).joint(joint("arm2", "base", "a2"));
+        let mut slide = joint("slide", "base", "s");
+        slide.kind = JointKind::Prismatic;
+        b.joint(slide);
+        b.mimic(mimic("arm1", "arm2")).mimic(mimic("arm2", "arm1")); // a cycle
+        b.mimic(mimic("r_hip", "slide")); // a leg joint, and of another kind
+        b.mimic(mimic("slide", "nothing")).mimic(mimic("ghost", "arm1"));
+        let p = problems(&b);
+        let has =
+            |item, field: &str, text: &str| p.iter().any(|(i, f, m)| *i == item && *f == field && m.contains(text));
+        assert!(has(ModelItem::Joint(2), "mimic", "cycle"), "{p:?}");
+        assert!(has(ModelItem::Joint(3), "mimic", "cycle"), "{p:?}");
+        assert!(has(ModelItem::Joint(1), "mimic", "another kind"), "{p:?}");
+        assert!(has(ModelItem::Joint(4), "mimic", "'nothing', which does not exist"), "{p:?}");
+        assert!(has(ModelItem::Model, "joints", "'ghost' does not exist"), "{p:?}");
+        let mut leg = biped();
+        leg.mimic(mimic("r_hip", "l_hip"));
+        let p = problems(&leg);
+        assert!(
+            p.iter().any(|(i, f, m)| *i == ModelItem::Foot(1) && *f == "link" && m.contains("independent")),
+            "{p:?}"
+        );
     }
 
     #[test]

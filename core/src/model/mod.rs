@@ -2,8 +2,25 @@
 //!
 //! A [`Model`] is a tree of rigid bodies ("links"). Body 0 is the floating
 //! base; every other body `b` hangs from its parent through exactly one
-//! one-degree-of-freedom joint, `joints[b - 1]`, so the configuration is
-//! the base pose plus one coordinate per joint (`nq = joints.len()`).
+//! one-degree-of-freedom joint, `moving_joints()[b - 1]`.
+//!
+//! Mimic joints (URDF's `<mimic>`, as Pinocchio 3 models them): a moving
+//! joint may follow another, `q_mimic = multiplier · q_source + offset`,
+//! and then has no coordinate of its own. The configuration is the base
+//! pose plus one coordinate per **independent** joint, [`Model::joints`]
+//! (`nq = joints().len()`); [`Model::moving_joints`] lists every joint that
+//! moves a body, mimic or not, and [`Model::coordinate`] says which
+//! coordinate drives each and how. The algorithms run over the moving
+//! joints with the expanded positions `multiplier · q[index] + offset`
+//! (velocities and accelerations `multiplier · q̇[index]`, `multiplier ·
+//! q̈[index]`); a Jacobian adds each moving joint's column, times its
+//! multiplier, to its coordinate's column (`J_source += multiplier ·
+//! J_mimic`), and RNEA adds each joint's projected torque, times its
+//! multiplier, to its coordinate (`τ_source += multiplier · τ_mimic`, the
+//! transpose of the same map). A mimic of a mimic is resolved to the
+//! independent joint at the end of the chain (multipliers multiplied,
+//! offsets carried); a cycle is refused. Without mimic joints,
+//! `moving_joints() == joints()` and `coordinate(j) = (j, 1, 0)`.
 //! Bodies are stored in topological order (a parent always comes before its
 //! children), which lets forward passes run from 0 up and subtree
 //! accumulations run from the last body down.
@@ -24,7 +41,7 @@ pub mod inertia;
 pub mod presets;
 pub mod urdf;
 
-pub use builder::{FootSpec, FrameSpec, JointSpec, LinkSpec, ModelBuilder, ModelItem, ModelProblem};
+pub use builder::{FootSpec, FrameSpec, JointSpec, LinkSpec, MimicSpec, ModelBuilder, ModelItem, ModelProblem};
 pub use data::Data;
 
 use nalgebra::{Isometry3, Matrix3, Point2, Unit, Vector3};
@@ -98,6 +115,26 @@ pub struct Body {
     pub inertia: Matrix3<f64>,
 }
 
+/// How a moving joint's position follows the model's coordinates:
+/// `q_joint = multiplier · q[index] + offset` (`1 · q[index] + 0` for an
+/// independent joint).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Coordinate {
+    /// Index into [`Model::joints`] (and into every joint vector).
+    pub index: usize,
+    /// Multiplier (1 for an independent joint).
+    pub multiplier: f64,
+    /// Offset \[rad | m\] (0 for an independent joint).
+    pub offset: f64,
+}
+
+impl Coordinate {
+    /// This joint's position from the coordinates `q`.
+    pub fn position(&self, q: &[f64]) -> f64 {
+        self.multiplier * q[self.index] + self.offset
+    }
+}
+
 /// A one-degree-of-freedom joint.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Joint {
@@ -107,7 +144,7 @@ pub struct Joint {
     pub kind: JointKind,
     /// Body the joint is mounted on.
     pub parent: usize,
-    /// Body the joint moves (always `index + 1`).
+    /// Body the joint moves (`b` for `moving_joints()[b - 1]`).
     pub child: usize,
     /// Joint frame in the parent body's frame, at q = 0.
     pub placement: Isometry3<f64>,
@@ -159,6 +196,8 @@ pub struct Model {
     name: String,
     bodies: Vec<Body>,
     joints: Vec<Joint>,
+    moving: Vec<Joint>,
+    coordinates: Vec<Coordinate>,
     frames: Vec<Frame>,
     feet: Vec<Foot>,
     legs: Vec<Leg>,
@@ -176,9 +215,33 @@ impl Model {
         &self.bodies
     }
 
-    /// Joints; `joints()[j]` moves body `j + 1`.
+    /// The independent joints, one per coordinate: `q[j]` is the position
+    /// of `joints()[j]`. Without mimic joints `joints()[j]` moves body
+    /// `j + 1`.
     pub fn joints(&self) -> &[Joint] {
         &self.joints
+    }
+
+    /// Every joint that moves a body, mimic joints included:
+    /// `moving_joints()[b - 1]` moves body `b`.
+    pub fn moving_joints(&self) -> &[Joint] {
+        &self.moving
+    }
+
+    /// The coordinate that drives `moving_joints()[m]`, and how.
+    pub fn coordinate(&self, m: usize) -> Coordinate {
+        self.coordinates[m]
+    }
+
+    /// Whether any joint mimics another.
+    pub fn has_mimic_joints(&self) -> bool {
+        self.moving.len() != self.joints.len()
+    }
+
+    /// Whether `moving_joints()[m]` mimics another joint (then
+    /// [`Model::coordinate`] names the independent joint it follows).
+    pub fn is_mimic(&self, m: usize) -> bool {
+        self.moving[m].name != self.joints[self.coordinates[m].index].name
     }
 
     /// Named frames fixed to bodies.
@@ -196,7 +259,8 @@ impl Model {
         &self.legs
     }
 
-    /// Number of joint coordinates (the base pose is separate).
+    /// Number of joint coordinates, one per independent joint (the base
+    /// pose is separate).
     pub fn nq(&self) -> usize {
         self.joints.len()
     }
@@ -226,7 +290,8 @@ impl Model {
         self.bodies.iter().position(|b| b.name == name)
     }
 
-    /// The joint that moves body `body` (`None` for the base).
+    /// The moving joint (an index into [`Model::moving_joints`]) that moves
+    /// body `body` (`None` for the base).
     pub fn parent_joint(&self, body: usize) -> Option<usize> {
         body.checked_sub(1)
     }

@@ -11,8 +11,16 @@
 //!   ([`MassProperties::lumped_with`]), and the child's name stays as a
 //!   named frame, so feet and sensors on merged links keep working. A
 //!   `<mimic>` on a fixed joint moves nothing and is ignored with a warning.
-//! - `floating` (below the root) and `planar` joints and `<mimic>` on a
-//!   moving joint are rejected, naming the joint and its line.
+//! - `<mimic joint multiplier offset>` on a revolute, continuous or
+//!   prismatic joint makes it a mimic joint of the model, `q = multiplier ·
+//!   q_joint + offset` (URDF's defaults 1 and 0), with no coordinate of its
+//!   own (Pinocchio 3 mimic joints; see [`crate::model`]); a mimic of a
+//!   mimic is resolved to the end of the chain, a cycle is refused, and so
+//!   is a mimic of a fixed joint. A `<mimic>` naming no joint of the robot
+//!   is dropped with a warning (the joint is imported as an independent
+//!   one).
+//! - `floating` (below the root) and `planar` joints are rejected, naming
+//!   the joint and its line.
 //! - `<origin xyz rpy>`: the rpy is used as written, composed as the URDF
 //!   specification defines it, `R = Rz(yaw)·Ry(pitch)·Rx(roll)`.
 //! - The URDF `<inertial><origin rpy>` rotates the inertia tensor into the
@@ -45,7 +53,8 @@
 
 use super::inertia::{InertiaPolicy, MassProperties, inertia_problem, repair_inertia};
 use super::{
-    FootSpec, FrameSpec, JointKind, JointLimits, JointSpec, LinkSpec, Model, ModelBuilder, ModelProblem, Side,
+    FootSpec, FrameSpec, JointKind, JointLimits, JointSpec, LinkSpec, MimicSpec, Model, ModelBuilder, ModelProblem,
+    Side,
 };
 use nalgebra::{Isometry3, Point2, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
@@ -172,6 +181,8 @@ pub fn import(
         inertial.insert(l.name.as_str(), m);
     }
     let mut children: HashMap<&str, Vec<&UJoint>> = HashMap::new();
+    let joints_by_name: HashMap<&str, &UJoint> = robot.joints.iter().map(|j| (j.name.as_str(), j)).collect();
+    let mut mimics: Vec<MimicSpec> = Vec::new();
     let mut has_parent: HashMap<&str, &str> = HashMap::new();
     for j in &robot.joints {
         for (role, link) in [("parent", &j.parent), ("child", &j.child)] {
@@ -233,12 +244,31 @@ pub fn import(
                 warnings
                     .push(format!("joint '{}' is fixed: its <mimic> of joint '{}' is ignored", joint.name, m.joint));
             } else if let Some(m) = &joint.mimic {
-                return Err(UrdfError::Unsupported(format!(
-                    "{}: joint '{}' mimics joint '{}': mimic joints are not supported; remove its <mimic> element to import it as an independent joint",
-                    at(joint.node),
-                    joint.name,
-                    m.joint
-                )));
+                match joints_by_name.get(m.joint.as_str()).map(|s| s.joint_type) {
+                    // The joint is complete without its <mimic> (Alex's
+                    // Psyonic hands name "index_q1" for "Left_index_q1"):
+                    // imported as an independent joint, loudly.
+                    None => warnings.push(format!(
+                        "{}: <mimic joint=\"{}\">: no joint of that name; joint '{}' is imported as an independent joint",
+                        at(joint.node),
+                        m.joint,
+                        joint.name
+                    )),
+                    Some(UJointType::Fixed) => {
+                        return Err(UrdfError::Unsupported(format!(
+                            "{}: joint '{}' mimics the fixed joint '{}', which has no position to follow",
+                            at(joint.node),
+                            joint.name,
+                            m.joint
+                        )));
+                    }
+                    Some(_) => mimics.push(MimicSpec {
+                        joint: joint.name.clone(),
+                        source: m.joint.clone(),
+                        multiplier: m.multiplier,
+                        offset: m.offset,
+                    }),
+                }
             }
             let kind = match joint.joint_type {
                 UJointType::Fixed => {
@@ -280,6 +310,20 @@ pub fn import(
         }
         // Visit children in document order (the stack pops the last first).
         stack[first_child..].reverse();
+    }
+    if !mimics.is_empty() {
+        warnings.push(format!(
+            "{} mimic joint(s), each following another and with no coordinate of its own: {}",
+            mimics.len(),
+            mimics
+                .iter()
+                .map(|m| format!("{} = {} · {} + {}", m.joint, m.multiplier, m.source, m.offset))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+    }
+    for m in mimics {
+        builder.mimic(m);
     }
     if !fixed_names.is_empty() {
         warnings.push(format!(
@@ -904,12 +948,30 @@ mod tests {
             "<child link=\"r_shank\"/>",
             "<child link=\"r_shank\"/>\n    <mimic joint=\"l_knee\" multiplier=\"1\"/>",
         );
+        // A mimic on a leg: legs are driven joint by joint.
         match import(&mimic, &feet(), None, &TEST_CAPS, &UrdfOptions::default()) {
-            Err(UrdfError::Unsupported(m)) => {
-                assert!(m.contains("<joint name=\"r_knee\">") && m.contains("mimic") && m.starts_with("line "), "{m}")
+            Err(UrdfError::Model(p)) => {
+                assert!(p.iter().any(|p| p.message.contains("'r_knee' on the leg mimics joint 'l_knee'")), "{p:?}")
             }
             other => panic!("{other:?}"),
         }
+        // A mimic of a fixed joint, at its line; one of no joint, a warning.
+        let of_fixed =
+            BIPED12.replace("<child link=\"r_shank\"/>", "<child link=\"r_shank\"/>\n    <mimic joint=\"imu_mount\"/>");
+        match import(&of_fixed, &feet(), None, &TEST_CAPS, &UrdfOptions::default()) {
+            Err(UrdfError::Unsupported(m)) => {
+                assert!(m.starts_with("line ") && m.contains("<joint name=\"r_knee\">") && m.contains("fixed"), "{m}")
+            }
+            other => panic!("{other:?}"),
+        }
+        let of_nothing =
+            BIPED12.replace("<child link=\"r_shank\"/>", "<child link=\"r_shank\"/>\n    <mimic joint=\"knee\"/>");
+        let (model, warnings) = import(&of_nothing, &feet(), None, &TEST_CAPS, &UrdfOptions::default()).unwrap();
+        assert_eq!(model.nq(), 12);
+        assert!(
+            warnings.iter().any(|w| w.contains("<mimic joint=\"knee\">") && w.contains("independent")),
+            "{warnings:?}"
+        );
         let planar = BIPED12.replacen("type=\"revolute\"", "type=\"planar\"", 1);
         match import(&planar, &feet(), None, &TEST_CAPS, &UrdfOptions::default()) {
             Err(UrdfError::Unsupported(m)) => {
