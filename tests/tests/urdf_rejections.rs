@@ -59,6 +59,25 @@ fn star() -> String {
     urdf + "</robot>"
 }
 
+/// biped12 with l_shank's principal moments 0.0015 + 0.012 < 0.03.
+fn unphysical() -> String {
+    let urdf = biped12().replacen(
+        "<inertia ixx=\"0.012\" iyy=\"0.012\" izz=\"0.0015\"",
+        "<inertia ixx=\"0.03\" iyy=\"0.012\" izz=\"0.0015\"",
+        1,
+    );
+    assert_ne!(urdf, biped12());
+    urdf
+}
+
+/// biped12 with r_knee mimicking `source`.
+fn mimic(source: &str) -> String {
+    let urdf = biped12()
+        .replace("<child link=\"r_shank\"/>", &format!("<child link=\"r_shank\"/><mimic joint=\"{source}\"/>"));
+    assert_ne!(urdf, biped12());
+    urdf
+}
+
 fn polygon(n: usize) -> Value {
     let v: Vec<[f64; 2]> = (0..n)
         .map(|k| {
@@ -96,6 +115,20 @@ fn crashers() -> Vec<Rejection<'static>> {
             json!({"urdf": "<!DOCTYPE robot [<!ENTITY e \"<x/>\">]><robot name=\"x\">&e;</robot>", "feet": feet()}),
             "/urdf",
         ),
+        (
+            "an unphysical inertia, strict",
+            "import_urdf",
+            json!({"urdf": unphysical(), "feet": feet(), "inertia": "strict"}),
+            "/urdf",
+        ),
+        (
+            "an unknown inertia option",
+            "import_urdf",
+            json!({"urdf": unphysical(), "feet": feet(), "inertia": "fix"}),
+            "/inertia",
+        ),
+        ("a mimic of a fixed joint", "import_urdf", json!({"urdf": mimic("imu_mount"), "feet": feet()}), "/urdf"),
+        ("a mimic on a leg", "import_urdf", json!({"urdf": mimic("l_knee"), "feet": feet()}), "/feet/1/link"),
         (
             "an unknown foot link",
             "import_urdf",

@@ -130,9 +130,9 @@ pub enum UrdfError {
     Model(Vec<ModelProblem>),
 }
 
-/// Imports `urdf` within `caps`, naming the model `name` (the URDF's
-/// robot name if `None`). Returns the model and warnings about what was
-/// assumed.
+/// Imports `urdf` within `caps` as `options` say, naming the model
+/// `name` (the URDF's robot name if `None`). Returns the model and
+/// warnings about what was assumed, kept, repaired or dropped.
 pub fn import(
     urdf: &str,
     feet: &[UrdfFoot],
