@@ -8,7 +8,9 @@
 //! world frame), RNEA with the base fixed at the identity and RNEA on a
 //! moving floating base (base wrench in the local base frame, then the
 //! joints). Inertias that are not physical are kept (`InertiaPolicy::Keep`),
-//! as Pinocchio keeps them.
+//! as Pinocchio keeps them. Mimic joints (Talos's and Romeo's grippers) are
+//! Pinocchio 3+'s: no coordinate of their own, columns and torques folded
+//! onto their sources.
 //!
 //! Tolerance: 1e-12 relative to the largest magnitude of each compared
 //! vector (the CoM's position, a Jacobian's entries, a torque vector).
@@ -146,15 +148,7 @@ fn every_imported_humanoid_agrees_with_pinocchio() {
     for f in manifest["files"].as_array().unwrap() {
         let name = f["name"].as_str().unwrap();
         let reference = root.join(format!("tests/reference/example-robot-data/{name}.json"));
-        let Ok(reference) = std::fs::read_to_string(&reference) else {
-            // Pinocchio 4.1.0 refuses these files' mimic joints (the script says so).
-            assert!(
-                ["talos_full_v2", "talos_full_v2_box", "romeo", "alex_psyonic_hands"].contains(&name),
-                "{name}: no Pinocchio reference"
-            );
-            table.push(format!("{name}: no reference (Pinocchio 4.1.0 refuses its mimic joints)"));
-            continue;
-        };
+        let reference = std::fs::read_to_string(&reference).unwrap_or_else(|e| panic!("{name}: no reference ({e})"));
         let reference: Value = serde_json::from_str(&reference).unwrap();
         assert_eq!(reference["pinocchio_version"], "4.1.0");
         assert_eq!(reference["urdf_sha256"], f["sha256"], "{name}: the reference is of another file");
@@ -204,14 +198,13 @@ fn every_imported_humanoid_agrees_with_pinocchio() {
         ));
     }
     println!("{}", table.join("\n"));
-    assert_eq!(compared, 16, "every file Pinocchio reads is compared");
+    assert_eq!(compared, 20, "every file of the manifest is compared");
 }
 
 /// Mimic joints (Pinocchio 3+'s: no coordinate of their own, Jacobian
 /// columns and torques folded onto the source): `tests/data/biped12_mimic.urdf`
 /// has a revolute, an unaligned revolute and a prismatic mimic joint on arms
-/// (the example-robot-data files with mimic joints Pinocchio 4.1.0 refuses:
-/// a mimic declared before its source, Talos's and Romeo's grippers). Same
+/// (Talos's and Romeo's grippers, compared above, are all revolute). Same
 /// comparisons and tolerance, on the imported and the wire model.
 #[test]
 fn mimic_joints_agree_with_pinocchio() {

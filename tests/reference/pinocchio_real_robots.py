@@ -7,7 +7,8 @@ For every URDF of ``tests/data/example-robot-data.json`` (fetched by
 configurations with random base orientations, the centre of mass, the CoM
 Jacobian, fixed-base RNEA and free-flyer RNEA, as Pinocchio's own URDF parser
 reads the file (``mimic=True``: Pinocchio 3+'s mimic joints, which have no
-coordinate of their own). The same for ``tests/data/biped12_mimic.urdf`` (mimic joints Pinocchio
+coordinate of their own; see ``readable_copy`` for the two edits that make
+Pinocchio 4.1.0 read every file's mimic joints). The same for ``tests/data/biped12_mimic.urdf`` (mimic joints Pinocchio
 reads) in ``pinocchio_biped12_mimic.json``. ``core/tests/pinocchio_real_robots.rs`` compares
 gaitlab with them; the Rust tests read the committed JSON and never need
 Python.
@@ -76,12 +77,52 @@ def free_flyer_root(path: pathlib.Path) -> bool:
     return massless and len(joints) == 1 and joints[0].get("type") == "floating"
 
 
+MIMIC_PREFIX = "~"
+
+
+def readable_copy(path: pathlib.Path) -> pathlib.Path:
+    """A copy of the URDF that Pinocchio 4.1.0 reads with its mimic joints.
+
+    Two edits, neither of which changes the robot gaitlab imports from the
+    original file:
+    - a ``<mimic>`` naming no joint of the robot is removed (gaitlab drops it
+      with a warning and imports the joint as independent; Alex's Psyonic
+      hands name ``index_q1`` for ``Left_index_q1``);
+    - every mimic joint is renamed ``~name``: urdfdom visits a link's child
+      joints in the order of their names, and Pinocchio refuses a mimic joint
+      visited before its source (Talos's and Romeo's grippers); ``~`` sorts
+      after every letter. The names written to the JSON have the prefix
+      removed.
+    """
+    tree = ET.parse(path)
+    robot = tree.getroot()
+    names = {j.get("name") for j in robot.findall("joint")}
+    for j in robot.findall("joint"):
+        m = j.find("mimic")
+        if m is None or j.get("type") == "fixed":
+            continue
+        if m.get("joint") not in names:
+            j.remove(m)
+        else:
+            j.set("name", MIMIC_PREFIX + j.get("name"))
+    out = ROOT / "target" / "pinocchio-urdf" / path.name
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tree.write(out)
+    return out
+
+
+def name(model: pin.Model, i: int) -> str:
+    n = model.names[i]
+    return n[len(MIMIC_PREFIX) :] if n.startswith(MIMIC_PREFIX) else n
+
+
 def load(path: pathlib.Path) -> pin.Model:
+    copy = readable_copy(path)
     if free_flyer_root(path):
-        model = pin.buildModelFromUrdf(str(path), mimic=True)
+        model = pin.buildModelFromUrdf(str(copy), mimic=True)
         assert model.joints[1].shortname() == "JointModelFreeFlyer", path
     else:
-        model = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer(), mimic=True)
+        model = pin.buildModelFromUrdf(str(copy), pin.JointModelFreeFlyer(), mimic=True)
     model.gravity = pin.Motion(np.array([0.0, 0.0, -G]), np.zeros(3))
     return model
 
@@ -180,14 +221,7 @@ def main() -> None:
     out_dir.mkdir(exist_ok=True)
     for k, f in enumerate(manifest["files"]):
         path = ROOT / "target/example-robot-data" / f["path"]
-        try:
-            model = load(path)
-        except ValueError as e:
-            # Pinocchio 4.1.0 refuses some mimic chains (Talos's grippers):
-            # no reference for those files.
-            print(f["name"], "skipped: Pinocchio refuses it:", e)
-            (HERE / "example-robot-data" / f"{f['name']}.json").unlink(missing_ok=True)
-            continue
+        model = load(path)
         ids = independent(model)
         rng = np.random.default_rng(1000 + k)
         out = {
@@ -197,8 +231,8 @@ def main() -> None:
             "urdf_sha256": f["sha256"],
             "gravity": G,
             "mass": float(sum(model.inertias[i].mass for i in range(model.njoints))),
-            "joint_names": [model.names[i] for i in ids],
-            "mimic_joints": [model.names[i] for i in range(2, model.njoints) if i not in ids],
+            "joint_names": [name(model, i) for i in ids],
+            "mimic_joints": [name(model, i) for i in range(2, model.njoints) if i not in ids],
             "cases": [case(rng, model, ids) for _ in range(CASES)],
         }
         (out_dir / f"{f['name']}.json").write_text(json.dumps(out, separators=(",", ":")) + "\n")
@@ -208,8 +242,7 @@ def main() -> None:
 
 def mimic_biped() -> None:
     """tests/data/biped12_mimic.urdf: biped12 with arms on mimic joints (a
-    revolute, an unaligned revolute and a prismatic one), which Pinocchio
-    4.1.0 reads (the example-robot-data files with mimic joints it refuses)."""
+    revolute, an unaligned revolute and a prismatic one)."""
     path = ROOT / "tests/data/biped12_mimic.urdf"
     model = load(path)
     ids = independent(model)
@@ -220,8 +253,8 @@ def mimic_biped() -> None:
         "pinocchio_version": pin.__version__,
         "gravity": G,
         "mass": float(sum(model.inertias[i].mass for i in range(model.njoints))),
-        "joint_names": [model.names[i] for i in ids],
-        "mimic_joints": [model.names[i] for i in range(2, model.njoints) if i not in ids],
+        "joint_names": [name(model, i) for i in ids],
+        "mimic_joints": [name(model, i) for i in range(2, model.njoints) if i not in ids],
         "cases": [case(rng, model, ids) for _ in range(CASES)],
     }
     (HERE / "pinocchio_biped12_mimic.json").write_text(json.dumps(out, separators=(",", ":")) + "\n")
