@@ -11,8 +11,8 @@
 use super::limits::{MAX_FRAMES, MAX_JOINTS, MAX_LINKS, MAX_POLYGON_VERTICES};
 use super::problem::{FieldError, Problem, ProblemKind};
 use crate::model::{
-    FootSpec, FrameSpec, JointKind, JointLimits, JointSpec, LinkSpec, Model, ModelBuilder, ModelItem, ModelProblem,
-    Side,
+    FootSpec, FrameSpec, JointKind, JointLimits, JointSpec, LinkSpec, MimicSpec, Model, ModelBuilder, ModelItem,
+    ModelProblem, Side,
 };
 use nalgebra::{Isometry3, Matrix3, Point2, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
@@ -69,10 +69,25 @@ impl Origin {
         Isometry3::from_parts(Translation3::from(Vector3::from(self.xyz_m)), UnitQuaternion::from_euler_angles(r, p, y))
     }
 
-    /// The origin of a transform.
+    /// The origin of a transform: its rotation as URDF's rpy,
+    /// `R = Rz(yaw)·Ry(pitch)·Rx(roll)`, extracted so that
+    /// [`Origin::to_isometry`] gives the rotation back to round-off even
+    /// next to pitch = ±π/2, where roll and yaw are ill-conditioned: yaw is
+    /// `atan2(R₁₀, R₀₀)`, pitch `atan2(−R₂₀, √(R₀₀² + R₁₀²))`, and roll is
+    /// taken from `Rz(yaw)ᵀ R` (its second row is `(0, cos roll, −sin roll)`),
+    /// so that whatever digits yaw loses there, roll makes up for. (Reading
+    /// each angle on its own, as `euler_angles()` does, lost 1e-11 on
+    /// iCub's joint origins.)
     pub fn from_isometry(iso: &Isometry3<f64>) -> Origin {
-        let (r, p, y) = iso.rotation.euler_angles();
-        Origin { xyz_m: iso.translation.vector.into(), rpy_rad: [r, p, y] }
+        let r = iso.rotation.to_rotation_matrix();
+        let m = r.matrix();
+        let yaw = m[(1, 0)].atan2(m[(0, 0)]);
+        let pitch = (-m[(2, 0)]).atan2(m[(0, 0)].hypot(m[(1, 0)]));
+        let (sy, cy) = yaw.sin_cos();
+        // Second row of Rz(yaw)ᵀ R.
+        let (m11, m12) = (-sy * m[(0, 1)] + cy * m[(1, 1)], -sy * m[(0, 2)] + cy * m[(1, 2)]);
+        let roll = (-m12).atan2(m11);
+        Origin { xyz_m: iso.translation.vector.into(), rpy_rad: [roll, pitch, yaw] }
     }
 }
 
@@ -199,6 +214,37 @@ pub struct Joint {
     /// Position, velocity and effort limits.
     #[serde(default)]
     pub limits: Limits,
+    /// This joint follows another (URDF's `<mimic>`): it has no position
+    /// of its own, and operations take and report only the joints it does
+    /// not mimic. Absent: an independent joint.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mimic: Option<Mimic>,
+}
+
+/// A mimic joint's law: `q = multiplier · q_joint + offset` (a chain of
+/// mimics is resolved to the independent joint at its end).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(deny_unknown_fields)]
+pub struct Mimic {
+    /// The joint followed.
+    pub joint: String,
+    /// Multiplier.
+    #[serde(default = "one")]
+    #[cfg_attr(feature = "openapi", schema(default = one))]
+    pub multiplier: f64,
+    /// Offset (rad | m).
+    #[serde(default = "zero")]
+    #[cfg_attr(feature = "openapi", schema(default = zero))]
+    pub offset: f64,
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+fn zero() -> f64 {
+    0.0
 }
 
 /// A named frame fixed to a link.
@@ -235,6 +281,46 @@ pub struct Foot {
     pub sole_polygon_m: Vec<[f64; 2]>,
 }
 
+/// What to do with a link inertia that is finite and symmetric but not
+/// physical: a negative principal moment, or principal moments outside the
+/// triangle inequality I₁ + I₂ ≥ I₃.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
+#[serde(rename_all = "snake_case")]
+pub enum InertiaHandling {
+    /// Refuse the model.
+    #[default]
+    Strict,
+    /// Use the inertia as given (kinematics and the CoM do not use it; the
+    /// dynamics do, as given).
+    Keep,
+    /// Replace it by the nearest valid inertia with the same principal
+    /// axes: negative moments raised to 0, then the excess e = I₃ − I₁ − I₂
+    /// shared out (e/3 added to I₁ and I₂, taken from I₃).
+    Repair,
+}
+
+impl InertiaHandling {
+    fn is_strict(&self) -> bool {
+        *self == InertiaHandling::Strict
+    }
+}
+
+impl From<InertiaHandling> for crate::model::inertia::InertiaPolicy {
+    fn from(h: InertiaHandling) -> Self {
+        use crate::model::inertia::InertiaPolicy;
+        match h {
+            InertiaHandling::Strict => InertiaPolicy::Strict,
+            InertiaHandling::Keep => InertiaPolicy::Keep,
+            InertiaHandling::Repair => InertiaPolicy::Repair,
+        }
+    }
+}
+
+fn strict() -> InertiaHandling {
+    InertiaHandling::Strict
+}
+
 /// A complete robot model: a tree of links on a floating base, and its feet.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[cfg_attr(feature = "openapi", derive(utoipa::ToSchema))]
@@ -253,6 +339,12 @@ pub struct RobotModel {
     pub frames: Vec<Frame>,
     /// The left and the right foot.
     pub feet: Vec<Foot>,
+    /// What to do with a link inertia that is not physical (see
+    /// `InertiaHandling`). A URDF import that kept one says `keep` here, so
+    /// that the model it returns is accepted as it is.
+    #[serde(default = "strict", skip_serializing_if = "InertiaHandling::is_strict")]
+    #[cfg_attr(feature = "openapi", schema(default = strict))]
+    pub inertia: InertiaHandling,
 }
 
 /// The robot a request is about: a built-in preset or an inline model.
@@ -313,6 +405,7 @@ impl RobotModel {
 
     fn builder(&self) -> ModelBuilder {
         let mut b = ModelBuilder::new(self.name.clone(), self.base_link.clone());
+        b.inertia_policy(self.inertia.into());
         for l in &self.links {
             b.link(LinkSpec {
                 name: l.name.clone(),
@@ -336,6 +429,14 @@ impl RobotModel {
                     effort: j.limits.effort,
                 },
             });
+            if let Some(m) = &j.mimic {
+                b.mimic(MimicSpec {
+                    joint: j.name.clone(),
+                    source: m.joint.clone(),
+                    multiplier: m.multiplier,
+                    offset: m.offset,
+                });
+            }
         }
         for f in &self.frames {
             b.frame(FrameSpec { name: f.name.clone(), link: f.link.clone(), placement: f.origin.to_isometry() });
@@ -370,9 +471,10 @@ impl RobotModel {
                 })
                 .collect(),
             joints: model
-                .joints()
+                .moving_joints()
                 .iter()
-                .map(|j| Joint {
+                .enumerate()
+                .map(|(m, j)| Joint {
                     name: j.name.clone(),
                     joint_type: j.kind.into(),
                     parent_link: bodies[j.parent].name.clone(),
@@ -385,6 +487,14 @@ impl RobotModel {
                         velocity: j.limits.velocity,
                         effort: j.limits.effort,
                     },
+                    mimic: model.is_mimic(m).then(|| {
+                        let c = model.coordinate(m);
+                        Mimic {
+                            joint: model.joints()[c.index].name.clone(),
+                            multiplier: c.multiplier,
+                            offset: c.offset,
+                        }
+                    }),
                 })
                 .collect(),
             frames: model
@@ -412,6 +522,13 @@ impl RobotModel {
                     }
                 })
                 .collect(),
+            // A model holds an unphysical inertia only if it was built to
+            // keep it: say so, so that the wire model builds again.
+            inertia: if bodies.iter().any(|b| crate::model::inertia::inertia_problem(&b.inertia).is_some()) {
+                InertiaHandling::Keep
+            } else {
+                InertiaHandling::Strict
+            },
         }
     }
 }
@@ -468,6 +585,33 @@ mod tests {
             }
             assert_eq!(original.feet(), rebuilt.feet());
         }
+    }
+
+    /// rpy → rotation → rpy → rotation gives the rotation back to 1e-15
+    /// (round-off of a few products of sines), also within 1e-12 of
+    /// pitch = ±π/2 and on it, where the angles themselves are not unique.
+    #[test]
+    fn origins_round_trip_to_round_off_even_near_gimbal_lock() {
+        let h = std::f64::consts::FRAC_PI_2;
+        let mut worst: f64 = 0.0;
+        for k in 0..2000 {
+            let t = k as f64;
+            let near = [0.0, 1e-3, 1e-6, 1e-9, 1e-12, 0.0][k % 6];
+            let pitch = match k % 3 {
+                0 => 1.5 * (0.37 * t).sin(),
+                1 => h - near * (t * 0.7).cos(),
+                _ => -h + near * (t * 1.3).sin(),
+            };
+            let o =
+                Origin { xyz_m: [0.1, -0.2, 0.3], rpy_rad: [3.0 * (0.11 * t).sin(), pitch, 3.1 * (0.23 * t).cos()] };
+            let iso = o.to_isometry();
+            let back = Origin::from_isometry(&iso).to_isometry();
+            let e =
+                (back.rotation.to_rotation_matrix().matrix() - iso.rotation.to_rotation_matrix().matrix()).abs().max();
+            worst = worst.max(e);
+            assert_eq!(back.translation, iso.translation);
+        }
+        assert!(worst < 1e-15, "worst {worst:e}");
     }
 
     #[test]

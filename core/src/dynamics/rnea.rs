@@ -232,15 +232,21 @@ pub fn rnea_backward(
         rnea.joint_force[frame.body] -= e.force;
         rnea.joint_moment[frame.body] -= e.moment + p.cross(&e.force);
     }
-    for (j, joint) in model.joints().iter().enumerate().rev() {
+    // Each moving joint's projected torque goes to its coordinate, a mimic
+    // joint's times its multiplier (τ_source += multiplier · τ_mimic,
+    // Pinocchio 3 mimic joints).
+    tau_out.fill(0.0);
+    for (m, joint) in model.moving_joints().iter().enumerate().rev() {
         let (b, p) = (joint.child, joint.parent);
+        let c = model.coordinate(m);
         let placement = &data.body_placements[b];
         let axis = placement.rotation * joint.axis.into_inner();
         let (f, n) = (rnea.joint_force[b], rnea.joint_moment[b]);
-        tau_out[j] = match joint.kind {
-            JointKind::Revolute => axis.dot(&(n - (placement.translation.vector - o0).cross(&f))),
-            JointKind::Prismatic => axis.dot(&f),
-        };
+        tau_out[c.index] += c.multiplier
+            * match joint.kind {
+                JointKind::Revolute => axis.dot(&(n - (placement.translation.vector - o0).cross(&f))),
+                JointKind::Prismatic => axis.dot(&f),
+            };
         rnea.joint_force[p] += f;
         rnea.joint_moment[p] += n;
     }
@@ -586,7 +592,7 @@ mod tests {
     const BIPED12_URDF: &str = include_str!("../../../tests/data/biped12.urdf");
 
     /// The same comparison on `tests/data/biped12.urdf`, read by our URDF
-    /// import (urdf-rs, fixed joints merged into their parents, the IMU's
+    /// import (fixed joints merged into their parents, the IMU's
     /// mass lumped into the pelvis with a product of inertia) and by
     /// Pinocchio's own URDF parser: RNEA and the import checked together.
     /// Same tolerance.
@@ -597,7 +603,8 @@ mod tests {
             UrdfFoot { side: crate::model::Side::Left, link: "l_sole".into(), sole: None },
             UrdfFoot { side: crate::model::Side::Right, link: "r_sole".into(), sole: None },
         ];
-        let (model, _) = import(BIPED12_URDF, &feet, None, &crate::model::urdf::TEST_CAPS).unwrap();
+        let (model, _) =
+            import(BIPED12_URDF, &feet, None, &crate::model::urdf::TEST_CAPS, &Default::default()).unwrap();
         let worst = compare_with_pinocchio(&model, PINOCCHIO_BIPED12);
         eprintln!("RNEA vs Pinocchio 4.1.0 on biped12.urdf: worst difference {worst:.1e}");
     }
