@@ -291,7 +291,7 @@ pub struct ActuatorUsed {
     /// The torque–speed (force–speed) envelope's corners (speed, effort), for plots.
     pub envelope: Vec<[f64; 2]>,
     /// Its continuous rating (N·m), where published.
-    pub continuous_effort: Option<f64>,
+    pub continuous_torque_nm: Option<f64>,
 }
 
 /// What kind of actuator was sized.
@@ -521,7 +521,7 @@ pub(crate) fn sizing_response(r: SizingReply) -> SizingResponse {
             kind: a.kind().into(),
             rating_supply_v: a.rating_for(supply_v).and_then(|x| x.supply_v),
             envelope: envelope_points(a, supply_v),
-            continuous_effort: a.rotary().and_then(|x| x.continuous_torque_nm),
+            continuous_torque_nm: a.rotary().and_then(|x| x.continuous_torque_nm),
         });
         joints.push(JointSizingOut {
             joints: g.columns.iter().map(|&j| r.names[j].clone()).collect(),

@@ -82,7 +82,7 @@ class JointCard {
       {
         envelope,
         safetyFactor: sf,
-        continuous: actuator?.continuous_effort == null ? null : actuator.continuous_effort * e.factor,
+        continuous: actuator?.continuous_torque_nm == null ? null : actuator.continuous_torque_nm * e.factor,
         series,
         worst,
         fit,
@@ -115,8 +115,8 @@ class JointCard {
       const peak = Math.max(...group.reports.map((r) => r.peak_effort * e.factor), 0);
       if (value < 4 * peak) include.push(value, -value);
     }
-    if (actuator?.continuous_effort != null) {
-      const value = (actuator.continuous_effort * e.factor) / sf;
+    if (actuator?.continuous_torque_nm != null) {
+      const value = (actuator.continuous_torque_nm * e.factor) / sf;
       hLines.push({ value, color: CONTINUOUS_COLOR, dash: [2, 4] }, { value: -value, color: CONTINUOUS_COLOR, dash: [2, 4] });
     }
     const vLines: { t: number; color: string; dash?: number[] }[] = [];

@@ -293,7 +293,7 @@ export class JointTable {
     if (out?.actuator != null && out.actuator.envelope.length > 0) {
       const [effortUnit = "N·m", speedUnit = "rad/s"] = out.actuator_units;
       const corners = out.actuator.envelope.map(([w = 0, e = 0]) => `(${shown(w, speedUnit, units)}, ${shown(e, effortUnit, units)})`).join(" → ");
-      parts.push(html("p", { className: "small muted act-envelope", text: `Envelope used (speed, effort): ${corners}${out.actuator.continuous_effort == null ? "; no continuous rating" : `; continuous ${shown(out.actuator.continuous_effort, effortUnit, units)}`}.` }));
+      parts.push(html("p", { className: "small muted act-envelope", text: `Envelope used (speed, effort): ${corners}${out.actuator.continuous_torque_nm == null ? "; no continuous rating" : `; continuous ${shown(out.actuator.continuous_torque_nm, effortUnit, units)}`}.` }));
     }
     return parts;
   }
