@@ -4,6 +4,7 @@
 //! wrenches of Zhu & Thomas 2023 eqs 54–56).
 
 use super::Ctx;
+use super::Warning;
 use super::cancel::{Cancel, cancelled};
 use super::gait::GaitPlanRequest;
 use super::motion::{JointTrajectoryIn, ResolvedMotion, resolve_motion};
@@ -155,6 +156,8 @@ pub struct InverseDynamicsResponse {
     pub max_base_residual: f64,
     /// The samples the feet cannot carry as planned.
     pub unrealisable: Vec<UnrealisableOut>,
+    /// What deserves attention (a link whose kept inertia is not physical).
+    pub warnings: Vec<Warning>,
 }
 
 /// Gravity for inverse dynamics, standard gravity when not given (sizing's
@@ -256,5 +259,36 @@ pub fn inverse_dynamics(req: InverseDynamicsRequest, ctx: &Ctx) -> Result<Invers
             .iter()
             .map(|(k, u)| UnrealisableOut { sample: *k, t_s: *k as f64 * m.dt, reason: unrealisable_reason(u) })
             .collect(),
+        warnings: super::inertia_warnings(model),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::WarningCode;
+    use crate::api::model::{InertiaHandling, RobotModel};
+    use crate::model::presets::preset;
+    use serde_json::json;
+
+    fn standing(model: &RobotModel) -> InverseDynamicsRequest {
+        serde_json::from_value(json!({"trajectory": {"robot": {"model": model}, "dt_s": 0.01, "joints": ["l_knee"],
+            "q": vec![[0.0]; 4], "base_m": vec![[0.0, 0.0, 0.915]; 4]}}))
+        .unwrap()
+    }
+
+    #[test]
+    fn a_kept_unphysical_inertia_is_a_warning_of_the_dynamics() {
+        let mut wire = RobotModel::from_model(preset("forrest").unwrap());
+        let physical = inverse_dynamics(standing(&wire), &Ctx::detached()).unwrap();
+        assert!(physical.warnings.is_empty(), "{:?}", physical.warnings);
+        // Ixx far above Iyy + Izz: a tensor no rigid body has, kept as given.
+        wire.inertia = InertiaHandling::Keep;
+        wire.links[3].inertia_kgm2.ixx = 5.0;
+        let name = wire.links[3].name.clone();
+        let kept = inverse_dynamics(standing(&wire), &Ctx::detached()).unwrap();
+        assert_eq!(kept.warnings.len(), 1, "{:?}", kept.warnings);
+        assert_eq!(kept.warnings[0].code, WarningCode::UnphysicalInertia);
+        assert!(kept.warnings[0].message.contains(&format!("'{name}'")), "{}", kept.warnings[0].message);
+    }
 }

@@ -127,6 +127,26 @@ pub enum WarningCode {
     PadSlips,
     /// The turn's yaw inertia is the computed lower bound.
     YawInertiaLowerBound,
+    /// A link's inertia, kept as given, is not physical: the dynamics use it
+    /// as it is.
+    UnphysicalInertia,
+}
+
+/// One warning per link of `model` whose inertia is not physical (kept as
+/// given at import, `inertia: keep`): what the dynamics computed with it
+/// may mean nothing for that link.
+pub(crate) fn inertia_warnings(model: &crate::model::Model) -> Vec<Warning> {
+    model
+        .bodies()
+        .iter()
+        .filter_map(|b| crate::model::inertia::inertia_problem(&b.inertia).map(|p| (b, p)))
+        .map(|(b, p)| {
+            Warning::general(
+                WarningCode::UnphysicalInertia,
+                format!("link '{}': {p}; the dynamics use it as given (import with inertia: repair to fix it)", b.name),
+            )
+        })
+        .collect()
 }
 
 /// Where wall-clock time comes from: core reads no clock itself

@@ -672,6 +672,7 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
         specs.push(GroupSpec { drive, columns, actuator });
     }
 
+    let mut inertia = Vec::new();
     let (loads, mass, walk, unrealisable) = match source {
         Source::Motion(m) => {
             let d = solve_dynamics(&m, &params, g, ctx.cancel)?;
@@ -682,6 +683,7 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
                 .collect();
             let walk = m.walked.map(|w| Walk { steps: w.steps, distance_m: w.distance_m });
             let loads = Given { names, n: m.samples(), dt: m.dt, q: m.q, qd: m.qd, tau: d.tau };
+            inertia = super::inertia_warnings(&m.model);
             (loads, Some(m.model.total_mass()), walk, unrealisable)
         }
         Source::Given(l) => (l, None, None, Vec::new()),
@@ -702,7 +704,7 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
         }
         SizeGroupsError::Cancelled => super::cancel::cancelled(),
     })?;
-    Ok(sizing_response(SizingReply {
+    let mut out = sizing_response(SizingReply {
         names: &loads.names,
         drive_types: &drive_types,
         groups: &specs,
@@ -714,7 +716,9 @@ pub fn size_actuators(req: SizingRequest, ctx: &Ctx) -> Result<SizingResponse, P
         walk,
         g,
         unrealisable,
-    }))
+    });
+    out.warnings.extend(inertia);
+    Ok(out)
 }
 
 /// Where the joint loads come from.

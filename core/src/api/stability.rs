@@ -2,6 +2,7 @@
 //! inside the support polygon, and by how much.
 
 use super::Ctx;
+use super::Warning;
 use super::cancel::{Cancelled, cancelled};
 use super::gait::{GaitPlanRequest, per_sample_reply, solve_request};
 use super::limits::{self, MAX_OUTPUT_VALUES, output_values};
@@ -319,6 +320,8 @@ pub struct MultibodyZmpResponse {
     pub rms_distance_m: f64,
     /// Samples without a ZMP.
     pub samples_without_zmp: usize,
+    /// What deserves attention (a link whose kept inertia is not physical).
+    pub warnings: Vec<Warning>,
 }
 
 fn multibody_out(t: ZmpTrajectory, dt: f64, planned: Option<Vec<[f64; 2]>>) -> MultibodyZmpResponse {
@@ -331,6 +334,7 @@ fn multibody_out(t: ZmpTrajectory, dt: f64, planned: Option<Vec<[f64; 2]>>) -> M
         max_distance_t_s: d.worst_sample.map(|k| k as f64 * dt),
         rms_distance_m: d.rms,
         samples_without_zmp: d.without_zmp,
+        warnings: Vec::new(),
         distance_m: if planned.is_some() { t.distance } else { vec![None; t.zmp.len()] },
         planned_zmp_m: planned,
     }
@@ -357,6 +361,7 @@ pub fn multibody_zmp(req: MultibodyZmpRequest, ctx: &Ctx) -> Result<MultibodyZmp
     let planned = m.planned_zmp;
     let compared = planned.is_some();
     let mut out = multibody_out(t, m.dt, planned);
+    out.warnings = super::inertia_warnings(&m.model);
     if !compared {
         (out.max_distance_m, out.max_distance_t_s, out.rms_distance_m) = (0.0, None, 0.0);
     }
