@@ -59,15 +59,22 @@ pub struct Pose {
     /// Rotation matrix, row by row: column k is the frame's k-th axis in
     /// world coordinates.
     pub rotation: [[f64; 3]; 3],
+    /// The same rotation as a unit quaternion `[x, y, z, w]` (w ≥ 0), as
+    /// FK composed it (no conversion through angles).
+    #[cfg_attr(feature = "openapi", schema(min_items = 4, max_items = 4))]
+    pub quat_xyzw: [f64; 4],
 }
 
 impl Pose {
     fn from_isometry(iso: &Isometry3<f64>) -> Pose {
         let r = iso.rotation.to_rotation_matrix();
         let m = r.matrix();
+        let q = iso.rotation.coords;
+        let sign = if q.w < 0.0 { -1.0 } else { 1.0 };
         Pose {
             position_m: iso.translation.vector.into(),
             rotation: [0, 1, 2].map(|i| [m[(i, 0)], m[(i, 1)], m[(i, 2)]]),
+            quat_xyzw: [q.x, q.y, q.z, q.w].map(|v| sign * v),
         }
     }
 }
@@ -287,4 +294,35 @@ pub fn forward_kinematics(req: ForwardKinematicsRequest, _ctx: &Ctx) -> Result<F
         com_jacobian: jacobian,
         warnings,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, Quaternion, UnitQuaternion};
+
+    #[test]
+    fn every_pose_gives_its_rotation_as_a_unit_quaternion_too() {
+        let req: ForwardKinematicsRequest = serde_json::from_value(serde_json::json!({
+            "robot": {"preset": "forrest"},
+            "joint_positions": {"l_hip_pitch": -0.4, "l_knee": -0.8, "r_hip_roll": 0.2, "r_ankle_pitch": 1.2},
+            "base": {"xyz_m": [0.1, 0.2, 0.9], "rpy_rad": [0.3, -1.4, 2.9]}
+        }))
+        .unwrap();
+        let r = forward_kinematics(req, &Ctx::detached()).unwrap();
+        let poses = r.links.iter().map(|l| &l.pose).chain(r.frames.iter().map(|f| &f.pose));
+        let mut n = 0;
+        for p in poses.chain(r.feet.iter().map(|f| &f.sole)) {
+            let [x, y, z, w] = p.quat_xyzw;
+            assert!(w >= 0.0, "{p:?}");
+            // Unit to round-off (a few ulps of the products FK composed).
+            assert!(((x * x + y * y + z * z + w * w).sqrt() - 1.0).abs() < 1e-15, "{p:?}");
+            let q = UnitQuaternion::new_unchecked(Quaternion::new(w, x, y, z));
+            let m = Matrix3::from_fn(|i, j| p.rotation[i][j]);
+            // The matrix and the quaternion are one rotation, to round-off.
+            assert!((q.to_rotation_matrix().matrix() - m).abs().max() < 1e-15, "{p:?}");
+            n += 1;
+        }
+        assert!(n > 13, "{n} poses");
+    }
 }
