@@ -116,6 +116,27 @@ fn crashers() -> Vec<Rejection<'static>> {
             "/urdf",
         ),
         (
+            "a cycle",
+            "import_urdf",
+            json!({"urdf": "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\
+                <joint name=\"j1\" type=\"revolute\"><parent link=\"b\"/><child link=\"c\"/></joint>\
+                <joint name=\"j2\" type=\"revolute\"><parent link=\"c\"/><child link=\"b\"/></joint></robot>", "feet": feet()}),
+            "/urdf",
+        ),
+        (
+            "two roots",
+            "import_urdf",
+            json!({"urdf": "<robot name=\"r\"><link name=\"a\"/><link name=\"b\"/><link name=\"c\"/>\
+                <joint name=\"j1\" type=\"revolute\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>", "feet": feet()}),
+            "/urdf",
+        ),
+        (
+            "an external entity",
+            "import_urdf",
+            json!({"urdf": "<!DOCTYPE robot SYSTEM \"file:///etc/passwd\"><robot name=\"r\"/>", "feet": feet()}),
+            "/urdf",
+        ),
+        (
             "an unphysical inertia, strict",
             "import_urdf",
             json!({"urdf": unphysical(), "feet": feet(), "inertia": "strict"}),

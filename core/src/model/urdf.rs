@@ -202,13 +202,23 @@ pub fn import(
         robot.links.iter().map(|l| l.name.as_str()).filter(|n| !has_parent.contains_key(n)).collect();
     let root = match roots.as_slice() {
         [r] => *r,
-        [] => return Err(UrdfError::Parse("no root link: the joints form a cycle".into())),
-        many => {
-            return Err(UrdfError::Parse(format!(
-                "{} root links ({}); a URDF robot is one tree",
-                many.len(),
-                many.join(", ")
-            )));
+        [] => {
+            let what = "no root link: every link is a joint's child, so the joints form a cycle";
+            return Err(match robot.links.first() {
+                Some(l) => parse_error(l.node, what),
+                None => UrdfError::Parse(what.into()),
+            });
+        }
+        [first, second, ..] => {
+            return Err(parse_error(
+                links[second].node,
+                format!(
+                    "a second root link beside '{first}' (no joint has it as its child); a URDF robot is one tree, \
+                     and its {} root links are {}",
+                    roots.len(),
+                    roots.join(", ")
+                ),
+            ));
         }
     };
     let base = match children.get(root).map(Vec::as_slice) {
@@ -346,8 +356,14 @@ pub fn import(
     }
     let unreached: Vec<&str> =
         robot.links.iter().map(|l| l.name.as_str()).filter(|n| !merged.contains_key(n) && *n != root).collect();
-    if !unreached.is_empty() {
-        return Err(UrdfError::Parse(format!("links not connected to the base '{base}': {}", unreached.join(", "))));
+    if let Some(first) = unreached.first() {
+        return Err(parse_error(
+            links[first].node,
+            format!(
+                "link '{first}' is not connected to the base '{base}' (its joints form a cycle); unconnected: {}",
+                unreached.join(", ")
+            ),
+        ));
     }
     for body in &body_order {
         let m = mass[body];
@@ -1224,6 +1240,66 @@ mod tests {
         match import(&star, &[], None, &TEST_CAPS, &UrdfOptions::default()) {
             Err(UrdfError::TooLarge(m)) => assert!(m.starts_with("300 moving links"), "{m}"),
             other => panic!("{other:?}"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod structure_tests {
+    use super::*;
+
+    const CAPS: UrdfCaps = TEST_CAPS;
+
+    /// A tree that is not one (a cycle, two roots, a missing parent), an
+    /// unknown joint type, a NaN and a DTD with an external entity: each is
+    /// refused at the line and element a user has to fix.
+    #[test]
+    fn broken_trees_and_values_are_refused_at_their_element() {
+        let robot = |joints: &str| {
+            format!("<robot name=\"r\">\n<link name=\"a\"/>\n<link name=\"b\"/>\n<link name=\"c\"/>\n{joints}</robot>")
+        };
+        let joint = |name: &str, kind: &str, parent: &str, child: &str, extra: &str| {
+            format!(
+                "<joint name=\"{name}\" type=\"{kind}\">{extra}<parent link=\"{parent}\"/><child link=\"{child}\"/></joint>\n"
+            )
+        };
+        let fixed_c = joint("jc", "fixed", "a", "c", "");
+        for (what, text, expected) in [
+            (
+                "a cycle",
+                robot(&(joint("j1", "revolute", "b", "c", "") + &joint("j2", "revolute", "c", "b", ""))),
+                "line 3 column 1: <link name=\"b\">: link 'b' is not connected to the base 'a' (its joints form a cycle)",
+            ),
+            (
+                "two roots",
+                robot(&joint("j1", "revolute", "a", "b", "")),
+                "line 4 column 1: <link name=\"c\">: a second root link beside 'a'",
+            ),
+            (
+                "a missing parent",
+                robot(&(joint("j1", "revolute", "zz", "b", "") + &fixed_c)),
+                "line 5 column 1: <joint name=\"j1\">: parent link 'zz' is not a <link> of the robot",
+            ),
+            (
+                "an unknown joint type",
+                robot(&(joint("j1", "wobbly", "a", "b", "") + &fixed_c)),
+                "line 5 column 1: <joint name=\"j1\">: type=\"wobbly\" is not a URDF joint type",
+            ),
+            (
+                "a NaN",
+                robot(&(joint("j1", "revolute", "a", "b", "<origin xyz=\"0 NaN 0\"/>") + &fixed_c)),
+                "line 5 column 34: <origin>: xyz=\"0 NaN 0\": not a finite number",
+            ),
+            (
+                "an external entity",
+                "<!DOCTYPE robot SYSTEM \"file:///etc/passwd\">\n<robot name=\"r\"/>".to_string(),
+                "line 1 column 1: a DOCTYPE declaration",
+            ),
+        ] {
+            match import(&text, &[], None, &CAPS, &UrdfOptions::default()) {
+                Err(UrdfError::Parse(m)) => assert!(m.starts_with(expected), "{what}: {m}"),
+                other => panic!("{what}: {other:?}"),
+            }
         }
     }
 }
