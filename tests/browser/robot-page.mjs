@@ -115,6 +115,22 @@ async function run() {
   await page.waitForFunction((before) => document.querySelector("#com-readout")?.textContent !== before, comAfter);
   const comUrdf = await page.textContent("#com-readout");
 
+  // A pelvis inertia no rigid body has (Ixx > Iyy + Izz): refused when the
+  // user asks for strict, imported with a warning naming it by default.
+  const unphysical = urdf.replace('ixx="0.01" iyy="0.01" izz="0.01"', 'ixx="0.05" iyy="0.01" izz="0.01"');
+  if (unphysical === urdf) await fail("the spec's URDF example has no pelvis inertia to spoil");
+  await page.setInputFiles("#urdf-file", { name: "unphysical.urdf", mimeType: "application/xml", buffer: Buffer.from(unphysical) });
+  await page.waitForFunction(() => !document.querySelector("#urdf-import").disabled);
+  await page.selectOption("#urdf-inertia", "strict");
+  await page.click("#urdf-import");
+  await page.waitForSelector("#error-box:not([hidden])");
+  const strictText = await page.textContent("#error-box");
+  if (!strictText.includes("triangle")) await fail(`a strict import of an unphysical inertia does not say why: ${strictText}`);
+  await page.selectOption("#urdf-inertia", "keep");
+  await page.click("#urdf-import");
+  await page.waitForSelector("#error-box[hidden]", { state: "attached" });
+  await page.waitForFunction(() => [...document.querySelectorAll("#urdf-warnings li")].some((li) => li.textContent.includes("pelvis") && li.textContent.includes("triangle")));
+
   // The imported model on the Gait page, and its permalink: compressed, it
   // carries the whole model, restores it, and is much shorter than the old
   // encoding (base64url JSON), which still opens.

@@ -7,6 +7,7 @@ import { byId, html } from "../shared/dom";
 import { type ErrorBox, problemOf, warningItems } from "../shared/errors";
 import { fixed, fromWire, jointUnit, mm, pointMm, toWire } from "../shared/format";
 import type {
+  InertiaHandling,
   ForwardKinematicsRequest,
   ForwardKinematicsResponse,
   JointType,
@@ -363,6 +364,7 @@ export class RobotPage {
     try {
       const imported = await this.core.call("import_urdf", {
         urdf: this.urdfText,
+        inertia: byId<HTMLSelectElement>("urdf-inertia").value as InertiaHandling,
         feet: [
           { side: "left", link: left },
           { side: "right", link: right },

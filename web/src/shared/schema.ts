@@ -19,6 +19,7 @@ export type LinkPose = Schemas["LinkPose"];
 export type FootPose = Schemas["FootPose"];
 export type UrdfImportRequest = Schemas["UrdfImportRequest"];
 export type UrdfImportResponse = Schemas["UrdfImportResponse"];
+export type InertiaHandling = Schemas["InertiaHandling"];
 export type Warning = Schemas["Warning"];
 /** The page's own failures (not the core's): a worker that stopped, a WASM trap, a page bug. */
 export type PageProblemCode = "worker_failure" | "wasm_failure" | "page_failure";
