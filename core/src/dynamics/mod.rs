@@ -9,6 +9,8 @@
 //! - [`rnea`]: RNEA's backward pass on it — joint torques for a fixed or a
 //!   floating base with external wrenches, the base wrench residual and the
 //!   total wrench the ground must supply.
+//! - [`crba`]: the joint-space mass matrix `M(q)` by the composite-rigid-body
+//!   algorithm (Featherstone 2008, §6.2), fixed or floating base.
 //! - [`contact`]: that ground wrench split over the feet in contact (the
 //!   stance foot in single support, a small QP in double support; Zhu & Thomas 2023
 //!   eqs 54–56), with each foot's CoP.
@@ -19,9 +21,13 @@
 //! follow from the forward pass are in [`crate::stability::multibody_zmp`].
 
 pub mod contact;
+pub mod crba;
 pub mod inverse;
 pub mod motion;
 pub mod rnea;
 
 pub use motion::{BaseMotion, MotionData, forward_motion};
-pub use rnea::{ExternalWrench, RneaData, SpatialWrench, rnea_backward, rnea_fixed, rnea_floating};
+pub use rnea::{
+    BodyWrench, ExternalWrench, RneaData, SpatialWrench, rnea_backward, rnea_backward_with_body_wrenches, rnea_fixed,
+    rnea_floating,
+};

@@ -157,6 +157,20 @@ impl ExternalWrench {
     }
 }
 
+/// A wrench the environment applies to body `body` at the body's frame
+/// origin `o_b`: the force and the moment about `o_b`, both in **world**
+/// axes. The same as an [`ExternalWrench`] at a frame placed at the body
+/// origin; for wrenches on links that carry no named frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyWrench {
+    /// Index into [`Model::bodies`].
+    pub body: usize,
+    /// Force on the robot (world) \[N\].
+    pub force: Vector3<f64>,
+    /// Moment on the robot about the body origin (world axes) \[N·m\].
+    pub moment: Vector3<f64>,
+}
+
 /// Working memory of RNEA for one [`Model`]: the forward pass's
 /// [`MotionData`] and the backward pass's per-body wrenches. Sized once by
 /// [`RneaData::new`]; per-sample calls then allocate nothing (Pinocchio's
@@ -212,6 +226,26 @@ pub fn rnea_backward(
     external: &[ExternalWrench],
     tau_out: &mut [f64],
 ) -> SpatialWrench {
+    rnea_backward_with_body_wrenches(model, data, rnea, gravity, external, &[], tau_out)
+}
+
+/// [`rnea_backward`] with, besides the `external` wrenches at frames,
+/// wrenches `at_bodies` at body origins ([`BodyWrench`]), subtracted the
+/// same way: `f_b −= f_e`, `n_b −= n_e + (o_b − o₀) × f_e`. Allocates
+/// nothing.
+///
+/// # Panics
+/// As [`rnea_backward`], and on a body wrench naming a body the model does
+/// not have.
+pub fn rnea_backward_with_body_wrenches(
+    model: &Model,
+    data: &Data,
+    rnea: &mut RneaData,
+    gravity: f64,
+    external: &[ExternalWrench],
+    at_bodies: &[BodyWrench],
+    tau_out: &mut [f64],
+) -> SpatialWrench {
     assert_eq!(tau_out.len(), model.nq(), "tau_out has {} entries, the model {} joints", tau_out.len(), model.nq());
     assert_eq!(rnea.joint_force.len(), model.bodies().len(), "RNEA data was made for another model");
     let o0 = data.body_placements[0].translation.vector;
@@ -231,6 +265,11 @@ pub fn rnea_backward(
         let p = data.frame_placement(model, e.frame).translation.vector - o0;
         rnea.joint_force[frame.body] -= e.force;
         rnea.joint_moment[frame.body] -= e.moment + p.cross(&e.force);
+    }
+    for e in at_bodies {
+        let p = data.body_placements[e.body].translation.vector - o0;
+        rnea.joint_force[e.body] -= e.force;
+        rnea.joint_moment[e.body] -= e.moment + p.cross(&e.force);
     }
     // Each moving joint's projected torque goes to its coordinate, a mimic
     // joint's times its multiplier (τ_source += multiplier · τ_mimic,
@@ -465,6 +504,39 @@ mod tests {
                 assert!((power - rate).abs() < 1e-6, "{} t = {t}: {power} W vs dE/dt {rate} W", model.name());
                 assert!(power.abs() > 0.1, "{}: the motion does work", model.name());
             }
+        }
+    }
+
+    /// A wrench at a body origin is the same wrench at any frame of that
+    /// body once its moment is carried to the frame origin: a sole frame's
+    /// external wrench and the foot body's [`BodyWrench`] with
+    /// `n_b = n_F + (p_F − o_b) × f` give the same torques and residual.
+    /// Same arithmetic up to the order of two cross products: 1e-10.
+    #[test]
+    fn a_body_wrench_is_a_frame_wrench_moved_to_the_body_origin() {
+        for model in models() {
+            let smooth = SmoothMotion::new(&model);
+            let (mut data, mut rnea) = (Data::new(&model), RneaData::new(&model));
+            let (q, qd, qdd) = smooth.joints(0.9);
+            let base = smooth.base(0.9);
+            forward_motion(&model, &mut data, &mut rnea.motion, &base, &q, &qd, &qdd);
+            let foot = &model.feet()[0];
+            let frame = foot.sole_frame;
+            let body = model.frames()[frame].body;
+            let (force, moment) = (Vector3::new(12.0, -30.0, 250.0), Vector3::new(3.0, -7.0, 1.5));
+            let p = data.frame_placement(&model, frame).translation.vector;
+            let o = data.body_placements[body].translation.vector;
+            let at_body = BodyWrench { body, force, moment: moment + (p - o).cross(&force) };
+            let (mut a, mut b, mut none) = (vec![0.0; model.nq()], vec![0.0; model.nq()], vec![0.0; model.nq()]);
+            let ext = [ExternalWrench { frame, force, moment }];
+            let ra = rnea_backward(&model, &data, &mut rnea, G, &ext, &mut a);
+            let rb = rnea_backward_with_body_wrenches(&model, &data, &mut rnea, G, &[], &[at_body], &mut b);
+            rnea_backward(&model, &data, &mut rnea, G, &[], &mut none);
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() < 1e-10, "{}: {x} vs {y}", model.name());
+            }
+            assert!((ra.force - rb.force).norm() < 1e-10 && (ra.moment - rb.moment).norm() < 1e-10);
+            assert!(a.iter().zip(&none).any(|(x, y)| (x - y).abs() > 1e-2), "the wrench loads the leg");
         }
     }
 
