@@ -34,16 +34,28 @@ use nalgebra::{Dim, Matrix, Matrix3, Matrix6xX, StorageMut, U6, Vector3};
 /// If `frame` is not a frame of `model` or `out` is not 6 × (6 + nq): both
 /// are caller bugs (frame indices come from the model).
 pub fn frame_jacobian_to(model: &Model, data: &Data, frame: usize, out: &mut Matrix6xX<f64>) {
-    assert_eq!(out.ncols(), 6 + model.nq(), "out has {} columns, the model needs 6 + {}", out.ncols(), model.nq());
     let f = &model.frames()[frame];
     let p = (data.body_placements[f.body] * f.placement).translation.vector;
+    point_jacobian_to(model, data, f.body, &p, out);
+}
+
+/// The Jacobian of the point of body `body` (an index into
+/// [`Model::bodies`]) at world position `p`, rows and columns as
+/// [`frame_jacobian_to`]: with `p` the body origin, the Jacobian of the
+/// link frame. Allocates nothing.
+///
+/// # Panics
+/// If `body` is not a body of `model` or `out` is not 6 × (6 + nq).
+pub fn point_jacobian_to(model: &Model, data: &Data, body: usize, p: &Vector3<f64>, out: &mut Matrix6xX<f64>) {
+    assert_eq!(out.ncols(), 6 + model.nq(), "out has {} columns, the model needs 6 + {}", out.ncols(), model.nq());
+    let p = *p;
     out.fill(0.0);
     out.fixed_view_mut::<3, 3>(0, 0).copy_from(&Matrix3::identity());
     let r = p - data.body_placements[0].translation.vector;
     out.fixed_view_mut::<3, 3>(0, 3).copy_from(&(-r.cross_matrix()));
     out.fixed_view_mut::<3, 3>(3, 3).copy_from(&Matrix3::identity());
     let joints = model.moving_joints();
-    let mut body = f.body;
+    let mut body = body;
     while let Some(m) = model.parent_joint(body) {
         let joint = &joints[m];
         let c = model.coordinate(m);

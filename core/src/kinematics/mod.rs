@@ -10,5 +10,5 @@ pub mod leg_ik;
 pub use com::{center_of_mass, com_jacobian};
 pub use com_ik::ComIk;
 pub use forward::{forward_kinematics, joint_motion};
-pub use frame_jacobian::{frame_jacobian_columns_to, frame_jacobian_to};
+pub use frame_jacobian::{frame_jacobian_columns_to, frame_jacobian_to, point_jacobian_to};
 pub use leg_ik::LegIk;
