@@ -22,6 +22,7 @@ pub fn router(solver: Solver) -> OpenApiRouter {
         .routes(routes!(import_urdf))
         .routes(routes!(forward_kinematics))
         .routes(routes!(com_ik))
+        .routes(routes!(jacobian))
         .routes(routes!(gait_plan))
         .routes(routes!(gait_plan_csv))
         .routes(routes!(zmp_check))
@@ -31,6 +32,8 @@ pub fn router(solver: Solver) -> OpenApiRouter {
         .routes(routes!(static_check))
         .routes(routes!(push_test))
         .routes(routes!(inverse_dynamics))
+        .routes(routes!(rnea))
+        .routes(routes!(mass_matrix))
         .routes(routes!(list_actuators))
         .routes(routes!(size_actuators))
         .routes(routes!(evaluate_drive))
@@ -122,6 +125,24 @@ async fn forward_kinematics(State(solver): State<Solver>, JsonBody(body): JsonBo
 )]
 async fn com_ik(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
     solve(&solver, "com_ik", body, String::new()).await
+}
+
+/// 6D Jacobian of a link or frame
+///
+/// The Jacobian of a link's frame or a named frame on a batch of
+/// configurations, its rows in Pinocchio's `world`, `local` or
+/// `local_world_aligned` reference frame (linear rows first), its columns the
+/// joints, after the floating base's six (world-frame linear velocity of the
+/// base origin and angular velocity) when the base is floating.
+#[utoipa::path(
+    post,
+    path = "/v1/kinematics/jacobian",
+    tag = "kinematics",
+    request_body(content = api::JacobianRequest, content_type = "application/json"),
+    responses((status = 200, description = "The Jacobian per configuration", body = api::JacobianResponse))
+)]
+async fn jacobian(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solve(&solver, "jacobian", body, String::new()).await
 }
 
 /// Check a ZMP series against support polygons
@@ -253,6 +274,44 @@ async fn push_test(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Re
 )]
 async fn inverse_dynamics(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
     solve(&solver, "inverse_dynamics", body, String::new()).await
+}
+
+/// Joint torques of given states (RNEA)
+///
+/// The recursive Newton–Euler algorithm (Featherstone 2008, §5.3) on a
+/// batch of states: joint positions, velocities and accelerations by name,
+/// a fixed base or a floating one (pose, world-frame velocity of the base
+/// origin and angular velocity, their classical accelerations), external
+/// wrenches on links or frames (world axes), settable gravity. Per state,
+/// every joint's effort and the base wrench about the base origin, in world
+/// and in base axes (Pinocchio's free-flyer convention).
+#[utoipa::path(
+    post,
+    path = "/v1/dynamics/rnea",
+    tag = "dynamics",
+    request_body(content = api::RneaRequest, content_type = "application/json"),
+    responses((status = 200, description = "Joint efforts and base wrench per state", body = api::RneaResponse))
+)]
+async fn rnea(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solve(&solver, "rnea", body, String::new()).await
+}
+
+/// Mass matrix and nonlinear effects (CRBA)
+///
+/// The joint-space mass matrix M(q) by the composite-rigid-body algorithm
+/// (Featherstone 2008, §6.2) and the nonlinear effects h(q, v) = RNEA(q, v, 0)
+/// on a batch of states, fixed base (nq × nq) or floating ((6 + nq)², the
+/// base's world-frame linear velocity of its origin and angular velocity
+/// first), so that M a + h is what `POST /v1/dynamics/rnea` answers.
+#[utoipa::path(
+    post,
+    path = "/v1/dynamics/mass-matrix",
+    tag = "dynamics",
+    request_body(content = api::MassMatrixRequest, content_type = "application/json"),
+    responses((status = 200, description = "Mass matrix and nonlinear effects per state", body = api::MassMatrixResponse))
+)]
+async fn mass_matrix(State(solver): State<Solver>, JsonBody(body): JsonBody) -> Response {
+    solve(&solver, "mass_matrix", body, String::new()).await
 }
 
 /// List the actuator catalogue

@@ -180,6 +180,44 @@ fn calls() -> Vec<Call> {
         ),
         // Inverse dynamics, the catalogue, sizing and drives.
         call("inverse_dynamics", json!({"plan": forrest_walk.clone()})),
+        call(
+            "rnea",
+            json!({"robot": {"preset": "forrest"}, "gravity_mps2": 9.81, "states": [
+                {"joint_positions": {"l_hip_pitch": -0.4, "l_knee": 0.8, "r_ankle_roll": 0.1},
+                 "joint_velocities": {"l_knee": 1.5, "r_hip_yaw": -0.5}, "joint_accelerations": {"l_knee": -4.0}},
+                {"external_wrenches": [{"link": "l_sole", "force_n": [5.0, 0.0, 150.0], "moment_nm": [0.0, 2.0, 0.0]}]}
+            ]}),
+        ),
+        call(
+            "rnea",
+            json!({"robot": {"model": imported.clone()}, "base": "floating", "states": [
+                {"joint_positions": {"l_knee": 0.6, "r_hip_pitch": -0.3}, "joint_velocities": {"l_knee": 2.0},
+                 "base_motion": {"xyz_m": [0.2, 0.1, 0.7], "quat_xyzw": [0.0, 0.0, 0.3826834323650898, 0.9238795325112867],
+                                 "linear_velocity_mps": [0.4, 0.0, 0.05], "angular_velocity_radps": [0.0, 0.2, 0.1],
+                                 "linear_acceleration_mps2": [0.5, -0.2, 1.0], "angular_acceleration_radps2": [0.3, 0.0, -0.1]},
+                 "external_wrenches": [{"link": "r_sole", "force_n": [0.0, 0.0, 200.0]}]}
+            ]}),
+        ),
+        call(
+            "mass_matrix",
+            json!({"robot": {"model": imported.clone()}, "base": "floating", "gravity_mps2": 3.7, "states": [
+                {"joint_positions": {"l_knee": 0.6, "r_hip_pitch": -0.3}, "joint_velocities": {"l_knee": 2.0, "r_knee": -1.0},
+                 "base_motion": {"xyz_m": [0.2, 0.1, 0.7], "rpy_rad": [0.1, -0.2, 0.8],
+                                 "linear_velocity_mps": [0.4, 0.0, 0.05], "angular_velocity_radps": [0.0, 0.2, 0.1]}}
+            ]}),
+        ),
+        call("mass_matrix", json!({"robot": {"preset": "itu-biped"}, "states": [{"joint_positions": {"l_knee": 0.4}}, {}]})),
+        call(
+            "jacobian",
+            json!({"robot": {"model": imported.clone()}, "link": "l_sole", "reference": "world", "base": "floating", "states": [
+                {"joint_positions": {"l_knee": 0.6, "l_hip_pitch": -0.3}, "base_pose": {"xyz_m": [0.2, 0.1, 0.7], "rpy_rad": [0.1, -0.2, 0.8]}},
+                {"joint_positions": {"l_knee": 0.2}}
+            ]}),
+        ),
+        call("jacobian", json!({"robot": {"preset": "forrest"}, "link": "r_calf", "reference": "local",
+                                "states": [{"joint_positions": {"r_knee": 0.9, "r_hip_roll": 0.1}}]})),
+        call("rnea", json!({"robot": {"preset": "forrest"}, "base": "floating",
+                            "states": [{"base_motion": {"quat_xyzw": [0.0, 0.0, 0.0, 0.5]}}]})),
         call("list_actuators", Value::Null),
         call(
             "size_actuators",

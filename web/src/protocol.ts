@@ -17,8 +17,12 @@ import type {
   FtZmpResponse,
   GaitPlanRequest,
   InverseDynamicsRequest,
+  JacobianRequest,
+  JacobianResponse,
   InverseDynamicsResponse,
   Health,
+  MassMatrixRequest,
+  MassMatrixResponse,
   MultibodyZmpRequest,
   MultibodyZmpResponse,
   ParallelogramConfigurationRequest,
@@ -35,6 +39,8 @@ import type {
   PushResponse,
   RobotList,
   RobotModel,
+  RneaRequest,
+  RneaResponse,
   SizingRequest,
   SizingResponse,
   StaticRequest,
@@ -59,6 +65,8 @@ export interface Operations {
   forward_kinematics: { arg: ForwardKinematicsRequest; body: ForwardKinematicsResponse };
   /** `POST /v1/kinematics/com-ik`: joint angles that put the CoM on each target, the soles held. */
   com_ik: { arg: ComIkRequest; body: ComIkResponse };
+  /** `POST /v1/kinematics/jacobian`: a link's or frame's 6D Jacobian in the world, local or local-world-aligned frame. */
+  jacobian: { arg: JacobianRequest; body: JacobianResponse };
   /**
    * `POST /v1/gait/plan`: the response, with its per-sample arrays (the
    * trajectory's, and the CoM IK joints' when `com_ik` is given) as
@@ -81,6 +89,10 @@ export interface Operations {
   push_test: { arg: PushRequest; body: PushResponse };
   /** `POST /v1/dynamics/inverse`: joint torques, foot wrenches and CoPs along a plan or a trajectory. */
   inverse_dynamics: { arg: InverseDynamicsRequest; body: InverseDynamicsResponse };
+  /** `POST /v1/dynamics/rnea`: joint torques (and the base wrench) of given states, fixed or floating base. */
+  rnea: { arg: RneaRequest; body: RneaResponse };
+  /** `POST /v1/dynamics/mass-matrix`: M(q) by CRBA and h(q, v) = RNEA(q, v, 0) of given states. */
+  mass_matrix: { arg: MassMatrixRequest; body: MassMatrixResponse };
   /** `GET /v1/actuators`: the catalogue, with every entry's ratings and sources. */
   list_actuators: { arg: null; body: ActuatorList };
   /** `POST /v1/actuators/size`: a gait's joint loads held against actuator ratings, per joint group. */

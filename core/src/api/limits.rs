@@ -121,6 +121,11 @@ pub const MAX_VERTICES: usize = 256;
 pub const MAX_CURVE_SAMPLES: usize = 10_000;
 /// Most samples per axis of the parallel ankle's grid.
 pub const MAX_GRID_SAMPLES: usize = 200;
+/// States of one batched request (RNEA, mass matrix, Jacobian): each costs
+/// one forward and one backward pass over the links (~1 µs per 10 links)
+/// and, for the mass matrix, a walk up each joint's path; the reply's
+/// numbers are capped apart ([`MAX_OUTPUT_VALUES`]).
+pub const MAX_BATCH_STATES: usize = 10_000;
 
 /// One cap a request meets, as the spec lists it.
 #[derive(Debug, Clone, Copy)]
@@ -203,6 +208,12 @@ pub const CAPS: &[Cap] = &[
         name: "MAX_VERTICES",
         what: "vertices of one support polygon of a ZMP check",
         max: MAX_VERTICES as f64,
+        unit: "",
+    },
+    Cap {
+        name: "MAX_BATCH_STATES",
+        what: "states of a batched RNEA, mass-matrix or Jacobian request",
+        max: MAX_BATCH_STATES as f64,
         unit: "",
     },
     Cap { name: "MAX_CURVE_SAMPLES", what: "samples of a drive curve", max: MAX_CURVE_SAMPLES as f64, unit: "" },

@@ -15,6 +15,7 @@
 //! - [`import_urdf`] — `POST /v1/robots/import/urdf`
 //! - [`forward_kinematics`] — `POST /v1/kinematics/forward`
 //! - [`com_ik::com_ik`] — `POST /v1/kinematics/com-ik`
+//! - [`jacobian::jacobian`] — `POST /v1/kinematics/jacobian`
 //! - [`stability::zmp_check`] — `POST /v1/stability/zmp-check`
 //! - [`stability::multibody_zmp`] — `POST /v1/stability/multibody-zmp`
 //! - [`ft_zmp::ft_zmp`] / [`ft_zmp::ft_zmp_csv`] — `POST /v1/stability/ft-zmp`
@@ -22,6 +23,8 @@
 //! - [`balance::push_test`] — `POST /v1/stability/push`
 //! - [`gait::gait_plan`] / [`gait::gait_plan_csv`] — `POST /v1/gait/plan`
 //! - [`dynamics::inverse_dynamics`] — `POST /v1/dynamics/inverse`
+//! - [`rnea::rnea`] — `POST /v1/dynamics/rnea`
+//! - [`mass_matrix::mass_matrix`] — `POST /v1/dynamics/mass-matrix`
 //! - [`actuators::list_actuators`] — `GET /v1/actuators`
 //! - [`sizing::size_actuators`] — `POST /v1/actuators/size`
 //! - [`drives::evaluate_drive`] — `POST /v1/drives/evaluate`
@@ -40,15 +43,18 @@ pub mod drives;
 pub mod dynamics;
 pub mod ft_zmp;
 pub mod gait;
+pub mod jacobian;
 pub mod json;
 pub mod kinematics;
 pub mod limits;
+pub mod mass_matrix;
 pub mod memory;
 pub mod model;
 pub mod motion;
 pub mod operations;
 pub mod parallelogram;
 pub mod problem;
+pub mod rnea;
 pub mod robots;
 pub mod sizing;
 pub mod stability;
@@ -64,11 +70,14 @@ pub use drives::{DriveEvaluateRequest, DriveEvaluateResponse, evaluate_drive};
 pub use dynamics::{InverseDynamicsRequest, InverseDynamicsResponse, inverse_dynamics};
 pub use ft_zmp::{FtCsvQuery, FtZmpRequest, FtZmpResponse, ft_zmp, ft_zmp_csv};
 pub use gait::{GaitPlanRequest, GaitPlanResponse, gait_plan, gait_plan_csv};
+pub use jacobian::{JacobianRequest, JacobianResponse, jacobian};
 pub use json::{Reply, call, call_csv, parse, reply};
 pub use kinematics::{ForwardKinematicsRequest, ForwardKinematicsResponse, forward_kinematics};
+pub use mass_matrix::{MassMatrixRequest, MassMatrixResponse, mass_matrix};
 pub use memory::{Refused, SolveMemory, Unlimited};
 pub use operations::{Input, Lane, Media, Method, OPERATIONS, Operation, operation};
 pub use problem::{FieldError, Problem, ProblemKind};
+pub use rnea::{RneaRequest, RneaResponse, rnea};
 pub use robots::{RobotList, RobotSummary, get_robot, list_robots};
 pub use sizing::{SizingRequest, SizingResponse, size_actuators};
 pub use stability::{

@@ -132,6 +132,7 @@ pub const OPERATIONS: &[Operation] = &[
     json_op!("import_urdf", "/v1/robots/import/urdf", Light, super::import_urdf),
     json_op!("forward_kinematics", "/v1/kinematics/forward", Light, super::forward_kinematics),
     json_op!("com_ik", "/v1/kinematics/com-ik", Heavy, super::com_ik),
+    json_op!("jacobian", "/v1/kinematics/jacobian", Light, super::jacobian),
     json_op!("gait_plan", "/v1/gait/plan", Heavy, super::gait_plan),
     Operation {
         name: "gait_plan_csv",
@@ -155,6 +156,8 @@ pub const OPERATIONS: &[Operation] = &[
     json_op!("static_check", "/v1/stability/static", Light, super::static_check),
     json_op!("push_test", "/v1/stability/push", Heavy, super::push_test),
     json_op!("inverse_dynamics", "/v1/dynamics/inverse", Heavy, super::inverse_dynamics),
+    json_op!("rnea", "/v1/dynamics/rnea", Light, super::rnea),
+    json_op!("mass_matrix", "/v1/dynamics/mass-matrix", Light, super::mass_matrix),
     get_op!("list_actuators", "/v1/actuators", super::list_actuators()),
     json_op!("size_actuators", "/v1/actuators/size", Heavy, super::size_actuators),
     json_op!("evaluate_drive", "/v1/drives/evaluate", Light, super::evaluate_drive),
