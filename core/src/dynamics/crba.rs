@@ -43,8 +43,9 @@
 //! and revolute blocks); a prismatic joint's entries in kg or kg·m.
 //!
 //! Checked (tests below) against columns of RNEA, `M e_i = RNEA(q, 0, e_i) −
-//! RNEA(q, 0, 0)`, fixed and floating, on both presets and a model with a
-//! prismatic joint, and for symmetry and positive definiteness.
+//! RNEA(q, 0, 0)`, fixed and floating, on both presets, a model with a
+//! prismatic joint and one with mimic joints, and for symmetry and positive
+//! definiteness.
 
 use crate::model::{Data, JointKind, Model};
 use nalgebra::{DMatrix, Matrix3, Matrix6, Vector3, Vector6};
@@ -168,6 +169,18 @@ mod tests {
     fn models() -> Vec<Model> {
         let mut all: Vec<Model> = PRESETS.iter().map(|p| preset(p.id).unwrap().clone()).collect();
         all.push(telescopic_biped());
+        // A model with mimic joints (Pinocchio 3 mimic joints): M is on the
+        // independent coordinates, a mimic's subspace folded into its source's.
+        let feet = [crate::model::Side::Left, crate::model::Side::Right].map(|side| crate::model::urdf::UrdfFoot {
+            side,
+            link: format!("{}_sole", if side == crate::model::Side::Left { "l" } else { "r" }),
+            sole: None,
+        });
+        let urdf = include_str!("../../../tests/data/biped12_mimic.urdf");
+        let (mimic, _) =
+            crate::model::urdf::import(urdf, &feet, None, &crate::model::urdf::TEST_CAPS, &Default::default()).unwrap();
+        assert!(mimic.has_mimic_joints());
+        all.push(mimic);
         all
     }
 
@@ -191,9 +204,10 @@ mod tests {
     /// Column i of M is `RNEA(q, 0, e_i) − RNEA(q, 0, 0)` (the equations of
     /// motion are linear in the acceleration), fixed base and floating
     /// (there `e_i` is a unit classical base acceleration for i < 6), at
-    /// several states of a smooth motion, on both presets and a model with
-    /// a prismatic joint. M is symmetric to round-off and positive definite
-    /// (its Cholesky factorisation exists). Tolerance 1e-9 on entries of
+    /// several states of a smooth motion, on both presets, a model with a
+    /// prismatic joint and one with mimic joints (`biped12_mimic.urdf`). M
+    /// is symmetric to round-off and positive definite (its Cholesky
+    /// factorisation exists). Tolerance 1e-9 on entries of
     /// order 0.01–100 (kg, kg·m, kg·m²): the two routes share no code past
     /// forward kinematics, and their round-off is ~1e-13; an error in a
     /// lever arm or a subspace shows at 1e-3 or more.
