@@ -83,7 +83,8 @@ pub(crate) fn finish(spec: OpenApi, config: &Config) -> OpenApi {
          `solve_timeout` at its deadline; one estimated over the whole budget gets 422 naming the field to \
          shrink. Replies in flight share {budget} MiB \
          (`--reply-budget-mb`): a reply waits for room and gets 503 `overloaded` at its deadline. Cheap \
-         operations (URDF import, forward kinematics, static checks, F/T ZMP, drive curves, the parallelogram's \
+         operations (URDF import, forward kinematics, Jacobians, RNEA and mass matrices of state batches, static \
+         checks, F/T ZMP, drive curves, the parallelogram's \
          configuration and forward kinematics) have solve slots of their own. Every error, the HTTP layer's own \
          included, is `application/problem+json`.",
         body = config.max_body_bytes,

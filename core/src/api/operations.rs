@@ -45,9 +45,10 @@ pub enum Lane {
     /// the catalogue).
     Inline,
     /// Operations whose work is small by their caps (URDF import, forward
-    /// kinematics, static checks, F/T ZMP, drive curves, the
-    /// parallelogram's configuration and forward kinematics): slots of
-    /// their own, so that heavy solves cannot starve them.
+    /// kinematics, Jacobians, RNEA and the mass matrix of a batch of
+    /// states, static checks, F/T ZMP, drive curves, the parallelogram's
+    /// configuration and forward kinematics): slots of their own, so that
+    /// heavy solves cannot starve them.
     Light,
     /// Solves whose work grows with the request: gait plans, CoM IK,
     /// dynamics, sizing, push tests, ZMP checks of plans.
