@@ -401,4 +401,10 @@ fn the_specs_maxima_are_the_validations_limits() {
     assert!(checked >= 5, "only {checked} bounded fields found");
     let walk = &spec["components"]["schemas"]["WalkIn"]["properties"];
     assert_eq!(walk["steps"]["maximum"].as_u64(), Some(gaitlab_core::gait::footsteps::MAX_STEPS as u64));
+    // The batched operations' states: the schema's maxItems is the cap.
+    let batch = gaitlab_core::api::limits::MAX_BATCH_STATES as u64;
+    for request in ["RneaRequest", "MassMatrixRequest", "JacobianRequest"] {
+        let states = &spec["components"]["schemas"][request]["properties"]["states"];
+        assert_eq!(states["maxItems"].as_u64(), Some(batch), "{request}.states: {states}");
+    }
 }
