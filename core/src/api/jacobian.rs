@@ -194,11 +194,10 @@ pub fn jacobian(req: JacobianRequest, ctx: &Ctx) -> Result<JacobianResponse, Pro
         }
         out.push(rows);
     }
-    let base_names = ["base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"];
     Ok(JacobianResponse {
         robot: model.name().to_string(),
         rows: ["vx", "vy", "vz", "wx", "wy", "wz"].map(String::from).to_vec(),
-        columns: base_names[if floating { 0 } else { 6 }..]
+        columns: super::mass_matrix::BASE_COORDINATES[if floating { 0 } else { 6 }..]
             .iter()
             .map(|s| s.to_string())
             .chain(model.joints().iter().map(|j| j.name.clone()))

@@ -112,7 +112,7 @@ pub struct MassMatrixResponse {
 }
 
 /// The base coordinates of a floating base, in order.
-const BASE_COORDINATES: [&str; 6] = ["base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"];
+pub(crate) const BASE_COORDINATES: [&str; 6] = ["base_vx", "base_vy", "base_vz", "base_wx", "base_wy", "base_wz"];
 
 /// The mass matrix and nonlinear effects of every state, polling
 /// `ctx.cancel` per state.
