@@ -174,28 +174,38 @@ pub struct ForwardKinematicsResponse {
     pub warnings: Vec<Warning>,
 }
 
-/// Joint coordinates from a name → value map: unknown names and
-/// non-finite values are errors; joints outside their limits are warnings.
+/// Joint values (positions, velocities, accelerations) from a name → value
+/// map, joints not named at 0: unknown names and non-finite values are
+/// 422s at their entry.
+pub(crate) fn joint_values(model: &Model, values: &BTreeMap<String, f64>, pointer: &str) -> Result<Vec<f64>, Problem> {
+    let mut v = vec![0.0; model.nq()];
+    for (name, &value) in values {
+        let at = format!("{pointer}/{}", pointer_token(name));
+        let j = model
+            .joint_index(name)
+            .ok_or_else(|| Problem::invalid(&at, format!("no joint '{name}' in robot '{}'", model.name())))?;
+        v[j] = FINITE.check(&at, value)?;
+    }
+    Ok(v)
+}
+
+/// Joint coordinates from a name → value map ([`joint_values`]); joints
+/// outside their limits are warnings.
 pub(crate) fn joint_vector(
     model: &Model,
     positions: &BTreeMap<String, f64>,
     pointer: &str,
     warnings: &mut Vec<Warning>,
 ) -> Result<Vec<f64>, Problem> {
-    let mut q = vec![0.0; model.nq()];
+    let q = joint_values(model, positions, pointer)?;
     for (name, &value) in positions {
-        let at = format!("{pointer}/{}", pointer_token(name));
-        let j = model
-            .joint_index(name)
-            .ok_or_else(|| Problem::invalid(&at, format!("no joint '{name}' in robot '{}'", model.name())))?;
-        FINITE.check(&at, value)?;
-        let limits = &model.joints()[j].limits;
+        let Some(limits) = model.joint_index(name).map(|j| &model.joints()[j].limits) else { continue };
         let below = limits.lower.is_some_and(|lo| value < lo);
         let above = limits.upper.is_some_and(|hi| value > hi);
         if below || above {
             warnings.push(Warning::at(
                 WarningCode::JointOutsideLimits,
-                &at,
+                format!("{pointer}/{}", pointer_token(name)),
                 format!(
                     "{name} = {value} is outside its limits [{}, {}]",
                     limits.lower.map_or("-∞".into(), |v| v.to_string()),
@@ -203,7 +213,6 @@ pub(crate) fn joint_vector(
                 ),
             ));
         }
-        q[j] = value;
     }
     Ok(q)
 }

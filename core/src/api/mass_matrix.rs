@@ -19,10 +19,10 @@
 //! prismatic joints) and N·m (base moment, revolute joints).
 
 use super::Ctx;
-use super::kinematics::joint_vector;
+use super::kinematics::{joint_values, joint_vector};
 use super::model::RobotRef;
 use super::problem::Problem;
-use super::rnea::{BaseKind, BaseMotionIn, admit_states, rate_vector};
+use super::rnea::{BaseKind, BaseMotionIn, admit_states};
 use super::{Warning, dynamics::gravity};
 use crate::dynamics::crba::{CrbaData, mass_matrix_to};
 use crate::dynamics::{BaseMotion, RneaData, forward_motion, rnea_backward};
@@ -133,7 +133,7 @@ pub fn mass_matrix(req: MassMatrixRequest, ctx: &Ctx) -> Result<MassMatrixRespon
         ctx.cancel.check()?;
         let at = format!("/states/{i}");
         let q = joint_vector(model, &state.joint_positions, &format!("{at}/joint_positions"), &mut warnings)?;
-        let qd = rate_vector(model, &state.joint_velocities, &format!("{at}/joint_velocities"))?;
+        let qd = joint_values(model, &state.joint_velocities, &format!("{at}/joint_velocities"))?;
         let base = match (floating, &state.base_motion) {
             (false, Some(_)) => {
                 return Err(Problem::invalid(

@@ -36,13 +36,13 @@
 //! for a free-flyer: force, then moment).
 
 use super::Ctx;
-use super::kinematics::joint_vector;
+use super::kinematics::{joint_values, joint_vector};
 use super::limits::{MAX_BATCH_STATES, MAX_OUTPUT_VALUES, admit_output, output_values};
 use super::memory::Work;
 use super::model::RobotRef;
-use super::problem::{Problem, pointer_token};
+use super::problem::Problem;
 use super::units::Unit;
-use super::validate::{FINITE, finite};
+use super::validate::finite;
 use super::{Warning, dynamics::gravity};
 use crate::dynamics::{
     BaseMotion, BodyWrench, ExternalWrench, RneaData, SpatialWrench, forward_motion, rnea_backward_with_body_wrenches,
@@ -236,20 +236,6 @@ pub struct RneaResponse {
     pub warnings: Vec<Warning>,
 }
 
-/// A joint-rate vector (velocities, accelerations) from a name → value
-/// map: unknown names and non-finite values are 422s at their entry.
-pub(crate) fn rate_vector(model: &Model, values: &BTreeMap<String, f64>, pointer: &str) -> Result<Vec<f64>, Problem> {
-    let mut v = vec![0.0; model.nq()];
-    for (name, &value) in values {
-        let at = format!("{pointer}/{}", pointer_token(name));
-        let j = model
-            .joint_index(name)
-            .ok_or_else(|| Problem::invalid(&at, format!("no joint '{name}' in robot '{}'", model.name())))?;
-        v[j] = FINITE.check(&at, value)?;
-    }
-    Ok(v)
-}
-
 /// Largest departure of a quaternion's norm from 1 that is accepted.
 const UNIT_QUATERNION_TOLERANCE: f64 = 1e-6;
 
@@ -371,8 +357,8 @@ pub fn rnea(req: RneaRequest, ctx: &Ctx) -> Result<RneaResponse, Problem> {
         ctx.cancel.check()?;
         let at = format!("/states/{i}");
         let q = joint_vector(model, &state.joint_positions, &format!("{at}/joint_positions"), &mut warnings)?;
-        let qd = rate_vector(model, &state.joint_velocities, &format!("{at}/joint_velocities"))?;
-        let qdd = rate_vector(model, &state.joint_accelerations, &format!("{at}/joint_accelerations"))?;
+        let qd = joint_values(model, &state.joint_velocities, &format!("{at}/joint_velocities"))?;
+        let qdd = joint_values(model, &state.joint_accelerations, &format!("{at}/joint_accelerations"))?;
         let base = match (req.base, &state.base_motion) {
             (BaseKind::Fixed, Some(_)) => {
                 return Err(Problem::invalid(
